@@ -3,6 +3,11 @@
 # continues, contacts and the run's output).
 add_library(manikin_sim
   src/compile.cc
+  src/compile_contacts.cc
+  src/compile_loads.cc
+  src/compile_outputs.cc
+  src/compile_sensors.cc
+  src/compile_tree.cc
   src/contacts.cc
   src/criteria.cc
   src/dynamics.cc
