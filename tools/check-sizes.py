@@ -27,7 +27,7 @@ def functions(lines):
         indent = m.group(1)
         j = i
         while j < len(lines) and j < i + 8 and not lines[j].rstrip().endswith("{"):
-            if lines[j].rstrip().endswith(";"):
+            if lines[j].rstrip().endswith((";", "}")):
                 break
             j += 1
         if j >= len(lines) or not lines[j].rstrip().endswith("{"):
