@@ -65,7 +65,8 @@ void BM_RenderOneFrame(benchmark::State& st) {
   const KinematicsFile* file = FileOrSkip(st);
   if (!file) return;
   render::RenderOptions o;
-  for (auto _ : st) benchmark::DoNotOptimize(render::RenderFrameRgb(*file, file->frames.size() / 2, o));
+  for (auto _ : st)
+    benchmark::DoNotOptimize(render::RenderFrameRgb(*file, file->frames.size() / 2, o));
 }
 BENCHMARK(BM_RenderOneFrame)->Unit(benchmark::kMillisecond)->Iterations(5);
 

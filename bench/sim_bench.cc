@@ -31,8 +31,10 @@ std::string HumanLikeDeck(bool output = false) {
   std::ostringstream x;
   x << "<MADYMO>\n<CONTROL_ANALYSIS.TIME TIME_END=\"0.1\" TIME_STEP=\"1e-5\"/>\n";
   if (output) {
-    x << "<CONTROL_OUTPUT TIME_STEP=\"1e-4\" TIME_STEP_ANI=\"1e-3\"><TIME_HISTORY_MB BODY_OUTPUT_LIST=\"ALL\" "
-         "JOINT_DOF_OUTPUT_LIST=\"ALL\" RESTRAINT_OUTPUT_LIST=\"ALL\" JOINT_CONSTRAINT_OUTPUT_LIST=\"ALL\" "
+    x << "<CONTROL_OUTPUT TIME_STEP=\"1e-4\" TIME_STEP_ANI=\"1e-3\"><TIME_HISTORY_MB "
+         "BODY_OUTPUT_LIST=\"ALL\" "
+         "JOINT_DOF_OUTPUT_LIST=\"ALL\" RESTRAINT_OUTPUT_LIST=\"ALL\" "
+         "JOINT_CONSTRAINT_OUTPUT_LIST=\"ALL\" "
          "FILENAME=\"bench\"/></CONTROL_OUTPUT>\n";
   }
   x << "<SYSTEM.REF_SPACE NAME=\"Lab\">\n<SURFACE.PLANE NAME=\"Floor_pln\" POINT_1=\"-3 -3 0\" "
@@ -40,38 +42,44 @@ std::string HumanLikeDeck(bool output = false) {
   x << "<SYSTEM.MODEL NAME=\"H\">\n";
   x << "<CHARACTERISTIC.LOAD NAME=\"Rot\" LOAD_FUNC=\"rot_fun\" DAMP_COEF=\"0.5\"/>\n"
        "<CHARACTERISTIC.LOAD NAME=\"Lin\" LOAD_FUNC=\"lin_fun\" DAMP_COEF=\"500\"/>\n"
-       "<CHARACTERISTIC.CONTACT NAME=\"Skin\" LOAD_FUNC=\"skin_fun\" HYS_MODEL=\"1\" HYS_SLOPE=\"2e5\"/>\n"
-       "<FUNCTION.XY NAME=\"rot_fun\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n-1 -100\n0 0\n1 100\n]]></TABLE></FUNCTION.XY>\n"
-       "<FUNCTION.XY NAME=\"lin_fun\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n-0.1 -1e4\n0 0\n0.1 1e4\n]]></TABLE></FUNCTION.XY>\n"
-       "<FUNCTION.XY NAME=\"skin_fun\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 0\n0.01 500\n0.05 5000\n]]></TABLE></FUNCTION.XY>\n";
+       "<CHARACTERISTIC.CONTACT NAME=\"Skin\" LOAD_FUNC=\"skin_fun\" HYS_MODEL=\"1\" "
+       "HYS_SLOPE=\"2e5\"/>\n"
+       "<FUNCTION.XY NAME=\"rot_fun\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n-1 -100\n0 "
+       "0\n1 100\n]]></TABLE></FUNCTION.XY>\n"
+       "<FUNCTION.XY NAME=\"lin_fun\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n-0.1 -1e4\n0 "
+       "0\n0.1 1e4\n]]></TABLE></FUNCTION.XY>\n"
+       "<FUNCTION.XY NAME=\"skin_fun\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 0\n0.01 "
+       "500\n0.05 5000\n]]></TABLE></FUNCTION.XY>\n";
   int id = 0;
   std::vector<std::string> arm_ells, spine_ells, all_ells, restraints, spine_and_leg_joints;
   // A chain of n bodies hanging from `parent` at `pos`, each `len` long along -z (or +z).
-  auto chain = [&](const std::string& prefix, const std::string& parent, const std::string& pos, int n, double len,
-                   double radius, double dir, std::vector<std::string>* group, bool six_dof) {
+  auto chain = [&](const std::string& prefix, const std::string& parent, const std::string& pos,
+                   int n, double len, double radius, double dir, std::vector<std::string>* group,
+                   bool six_dof) {
     std::string up = parent, at = pos;
     for (int i = 0; i < n; ++i) {
       const std::string b = prefix + std::to_string(i);
-      x << "<BODY.RIGID NAME=\"" << b << "_bod\" MASS=\"1.4\" CENTRE_OF_GRAVITY=\"0 0 " << dir * len / 2
-        << "\" INERTIA=\"0.004 0.004 0.002 0 0 0\"/>\n";
-      x << "<JOINT.SPHE NAME=\"" << b << "_jnt\"><CRDSYS_OBJECT_1.MB BODY=\"" << up << "\" POS=\"" << at
-        << "\"/><CRDSYS_OBJECT_2.MB BODY=\"" << b << "_bod\"/></JOINT.SPHE>\n";
+      x << "<BODY.RIGID NAME=\"" << b << "_bod\" MASS=\"1.4\" CENTRE_OF_GRAVITY=\"0 0 "
+        << dir * len / 2 << "\" INERTIA=\"0.004 0.004 0.002 0 0 0\"/>\n";
+      x << "<JOINT.SPHE NAME=\"" << b << "_jnt\"><CRDSYS_OBJECT_1.MB BODY=\"" << up << "\" POS=\""
+        << at << "\"/><CRDSYS_OBJECT_2.MB BODY=\"" << b << "_bod\"/></JOINT.SPHE>\n";
       restraints.push_back(b + "_car");
       if (prefix != "ArmL" && prefix != "ArmR") spine_and_leg_joints.push_back(b + "_jnt");
-      x << "<RESTRAINT.CARDAN NAME=\"" << b << "_car\" R1_CHAR=\"Rot\" R2_CHAR=\"Rot\" R3_CHAR=\"Rot\">"
-        << "<CRDSYS_OBJECT_1.MB BODY=\"" << up << "\" POS=\"" << at << "\"/><CRDSYS_OBJECT_2.MB BODY=\"" << b
-        << "_bod\"/></RESTRAINT.CARDAN>\n";
+      x << "<RESTRAINT.CARDAN NAME=\"" << b
+        << "_car\" R1_CHAR=\"Rot\" R2_CHAR=\"Rot\" R3_CHAR=\"Rot\">"
+        << "<CRDSYS_OBJECT_1.MB BODY=\"" << up << "\" POS=\"" << at
+        << "\"/><CRDSYS_OBJECT_2.MB BODY=\"" << b << "_bod\"/></RESTRAINT.CARDAN>\n";
       if (six_dof) {
         x << "<RESTRAINT.SIX_DOF NAME=\"" << b << "_sdr\" JOINT=\"" << b << "_jnt\">";
         for (const char* d : {"D1", "D2", "D3", "R1", "R2", "R3"}) {
-          x << "<COMP_SIX_DOF DOF_TYPE=\"" << d << "\" LOAD_TYPE=\"" << d << "\" CHAR=\"" << (d[0] == 'D' ? "Lin" : "Rot")
-            << "\"/>";
+          x << "<COMP_SIX_DOF DOF_TYPE=\"" << d << "\" LOAD_TYPE=\"" << d << "\" CHAR=\""
+            << (d[0] == 'D' ? "Lin" : "Rot") << "\"/>";
         }
         x << "</RESTRAINT.SIX_DOF>\n";
       }
-      x << "<SURFACE.ELLIPSOID NAME=\"" << b << "_ell\" SEMI_AXIS=\"" << radius << " " << radius << " " << len * 0.55
-        << "\" CHAR=\"Skin\"><CRDSYS_OBJECT_1.MB BODY=\"" << b << "_bod\" POS=\"0 0 " << dir * len / 2
-        << "\"/></SURFACE.ELLIPSOID>\n";
+      x << "<SURFACE.ELLIPSOID NAME=\"" << b << "_ell\" SEMI_AXIS=\"" << radius << " " << radius
+        << " " << len * 0.55 << "\" CHAR=\"Skin\"><CRDSYS_OBJECT_1.MB BODY=\"" << b
+        << "_bod\" POS=\"0 0 " << dir * len / 2 << "\"/></SURFACE.ELLIPSOID>\n";
       if (group) group->push_back(b + "_ell");
       all_ells.push_back(b + "_ell");
       up = b + "_bod";
@@ -80,21 +88,24 @@ std::string HumanLikeDeck(bool output = false) {
     }
   };
   x << "<BODY.RIGID NAME=\"Pelvis_bod\" MASS=\"10\" INERTIA=\"0.1 0.08 0.1 0 0 0\"/>\n"
-       "<JOINT.FREE NAME=\"Human_jnt\"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY=\"Pelvis_bod\"/></JOINT.FREE>\n"
+       "<JOINT.FREE NAME=\"Human_jnt\"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB "
+       "BODY=\"Pelvis_bod\"/></JOINT.FREE>\n"
        "<INITIAL.JOINT_POS JOINT=\"Human_jnt\" D3=\"0.058\" R2=\"pi/2\"/>\n"
-       "<SURFACE.ELLIPSOID NAME=\"Pelvis_ell\" SEMI_AXIS=\"0.06 0.17 0.1\" CHAR=\"Skin\"><CRDSYS_OBJECT_1.MB "
+       "<SURFACE.ELLIPSOID NAME=\"Pelvis_ell\" SEMI_AXIS=\"0.06 0.17 0.1\" "
+       "CHAR=\"Skin\"><CRDSYS_OBJECT_1.MB "
        "BODY=\"Pelvis_bod\"/></SURFACE.ELLIPSOID>\n";
   all_ells.push_back("Pelvis_ell");
   chain("Spine", "Pelvis_bod", "0 0 0.1", 8, 0.08, 0.06, +1, &spine_ells, false);
   // Nine six-dof restraints on the spine and the free pelvis joint (besides the Cardan ones).
-  x << "<RESTRAINT.SIX_DOF NAME=\"Human_sdr\" JOINT=\"Human_jnt\"><COMP_SIX_DOF DOF_TYPE=\"R1\" LOAD_TYPE=\"R1\" "
+  x << "<RESTRAINT.SIX_DOF NAME=\"Human_sdr\" JOINT=\"Human_jnt\"><COMP_SIX_DOF DOF_TYPE=\"R1\" "
+       "LOAD_TYPE=\"R1\" "
        "CHAR=\"Rot\"/></RESTRAINT.SIX_DOF>\n";
   for (int i = 0; i < 8; ++i) {
     restraints.push_back("Spine" + std::to_string(i) + "_sdr");
     x << "<RESTRAINT.SIX_DOF NAME=\"Spine" << i << "_sdr\" JOINT=\"Spine" << i << "_jnt\">";
     for (const char* d : {"D1", "D2", "D3", "R1", "R2", "R3"}) {
-      x << "<COMP_SIX_DOF DOF_TYPE=\"" << d << "\" LOAD_TYPE=\"" << d << "\" CHAR=\"" << (d[0] == 'D' ? "Lin" : "Rot")
-        << "\"/>";
+      x << "<COMP_SIX_DOF DOF_TYPE=\"" << d << "\" LOAD_TYPE=\"" << d << "\" CHAR=\""
+        << (d[0] == 'D' ? "Lin" : "Rot") << "\"/>";
     }
     x << "</RESTRAINT.SIX_DOF>\n";
   }
@@ -103,19 +114,20 @@ std::string HumanLikeDeck(bool output = false) {
   chain("LegL", "Pelvis_bod", "0 0.09 -0.05", 12, 0.075, 0.056, -1, nullptr, false);
   chain("LegR", "Pelvis_bod", "0 -0.09 -0.05", 12, 0.075, 0.056, -1, nullptr, false);
   if (output) {
-    x << "<OUTPUT_JOINT_DOF NAME=\"Dofs\" JOINT_LIST=\"ALL\"/>\n<OUTPUT_RESTRAINT NAME=\"Res\" RESTRAINT_LIST=\"";
+    x << "<OUTPUT_JOINT_DOF NAME=\"Dofs\" JOINT_LIST=\"ALL\"/>\n<OUTPUT_RESTRAINT NAME=\"Res\" "
+         "RESTRAINT_LIST=\"";
     for (const std::string& r : restraints) x << r << " ";
     x << "\" EXTENDED=\"ON\"/>\n";
     for (const std::string& j : spine_and_leg_joints) {
       for (const char* sig : {"FORCE", "TORQUE"}) {
-        x << "<OUTPUT_JOINT_CONSTRAINT NAME=\"" << j << "_" << sig << "\" JOINT=\"" << j << "\" SIGNAL_TYPE=\"" << sig
-          << "\"/>\n";
+        x << "<OUTPUT_JOINT_CONSTRAINT NAME=\"" << j << "_" << sig << "\" JOINT=\"" << j
+          << "\" SIGNAL_TYPE=\"" << sig << "\"/>\n";
       }
     }
     for (const char* b : {"Pelvis_bod", "Spine7_bod", "LegL6_bod", "LegR6_bod"}) {
       for (const char* sig : {"LIN_ACC", "LIN_VEL", "LIN_DISP"}) {
-        x << "<OUTPUT_BODY NAME=\"" << b << "_" << sig << "\" SIGNAL_TYPE=\"" << sig << "\"><CRDSYS_OBJECT_1.MB BODY=\""
-          << b << "\"/></OUTPUT_BODY>\n";
+        x << "<OUTPUT_BODY NAME=\"" << b << "_" << sig << "\" SIGNAL_TYPE=\"" << sig
+          << "\"><CRDSYS_OBJECT_1.MB BODY=\"" << b << "\"/></OUTPUT_BODY>\n";
       }
     }
   }
@@ -126,12 +138,15 @@ std::string HumanLikeDeck(bool output = false) {
     return s;
   };
   x << "<CONTACT.MB_MB NAME=\"Body_Floor\" MASTER_SURFACE=\"" << list(all_ells)
-    << "\" SLAVE_SURFACE=\"/Lab/Floor_pln\" DAMP_COEF=\"200\" FRIC_COEF=\"0.5\"><CONTACT_FORCE.CHAR "
+    << "\" SLAVE_SURFACE=\"/Lab/Floor_pln\" DAMP_COEF=\"200\" "
+       "FRIC_COEF=\"0.5\"><CONTACT_FORCE.CHAR "
        "CONTACT_TYPE=\"MASTER\"/></CONTACT.MB_MB>\n";
   std::vector<std::string> upper(spine_ells.begin() + 2, spine_ells.begin() + 4);
-  x << "<CONTACT.MB_MB NAME=\"Arms_Torso\" MASTER_SURFACE=\"" << list(upper) << "\" SLAVE_SURFACE=\""
-    << list(arm_ells) << "\" DAMP_COEF=\"50\"><CONTACT_FORCE.CHAR CONTACT_TYPE=\"MASTER\"/></CONTACT.MB_MB>\n";
-  x << "<FUNCTION.XY NAME=\"g\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 -9.81\n1 -9.81\n]]></TABLE></FUNCTION.XY>\n"
+  x << "<CONTACT.MB_MB NAME=\"Arms_Torso\" MASTER_SURFACE=\"" << list(upper)
+    << "\" SLAVE_SURFACE=\"" << list(arm_ells)
+    << "\" DAMP_COEF=\"50\"><CONTACT_FORCE.CHAR CONTACT_TYPE=\"MASTER\"/></CONTACT.MB_MB>\n";
+  x << "<FUNCTION.XY NAME=\"g\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 -9.81\n1 "
+       "-9.81\n]]></TABLE></FUNCTION.XY>\n"
        "<LOAD.SYSTEM_ACC NAME=\"Gravity\" SYSTEM_LIST=\"ALL\" AZ_FUNC=\"g\"/>\n</MADYMO>\n";
   return x.str();
 }
@@ -191,7 +206,9 @@ void BM_StepPieces(benchmark::State& st) {
   const int piece = static_cast<int>(st.range(0));
   for (auto _ : st) {
     switch (piece) {
-      case 0: sim::ForwardKinematics(m, s, d.kin); break;
+      case 0:
+        sim::ForwardKinematics(m, s, d.kin);
+        break;
       case 1:
         d.loads.f_ext.assign(m.nlink(), Vector6d::Zero());
         d.loads.tau.setZero(m.nv);

@@ -37,8 +37,8 @@ namespace {
 inline bool PlainlyValid(const LoadCharacteristic& c) {
   return c.hysteresis_slope >= 0.0 && c.elastic_limit >= 0.0 && c.damping_coefficient >= 0.0 &&
          c.friction_load >= 0.0 && c.friction_velocity > 0.0 &&
-         std::isfinite(c.hysteresis_slope + c.elastic_limit + c.damping_coefficient + c.friction_load +
-                       c.friction_velocity);
+         std::isfinite(c.hysteresis_slope + c.elastic_limit + c.damping_coefficient +
+                       c.friction_load + c.friction_velocity);
 }
 
 }  // namespace
@@ -119,7 +119,9 @@ CharacteristicLoad Evaluate(const LoadCharacteristic& c, HysteresisState& state,
   load.damping = ValueOr(c.damping_amplification_function, deflection, 1.0) * damping;
 
   // Regularised Coulomb friction (most characteristics have none: no tanh for them).
-  load.friction = c.friction_load > 0.0 ? c.friction_load * std::tanh(deflection_rate / c.friction_velocity) : 0.0;
+  load.friction = c.friction_load > 0.0
+                      ? c.friction_load * std::tanh(deflection_rate / c.friction_velocity)
+                      : 0.0;
 
   load.total = load.elastic + load.damping + load.friction;
   return load;

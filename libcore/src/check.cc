@@ -52,15 +52,18 @@ class SchemaChecker {
     // of one error each.
     if (unchecked_ > 0 && !ix_.unread_includes().empty()) {
       const ElementIndex inc = ix_.unread_includes().front();
-      diag_.Warning(ix_.Loc(inc), std::to_string(unchecked_) + " reference" + (unchecked_ == 1 ? "" : "s") +
-                                      " that may point into '" + std::string(Trim(ix_.at(inc).node->Value("FILE"))) +
-                                      "' (not read) " + (unchecked_ == 1 ? "was" : "were") + " not checked");
+      diag_.Warning(ix_.Loc(inc), std::to_string(unchecked_) + " reference" +
+                                      (unchecked_ == 1 ? "" : "s") + " that may point into '" +
+                                      std::string(Trim(ix_.at(inc).node->Value("FILE"))) +
+                                      "' (not read) " + (unchecked_ == 1 ? "was" : "were") +
+                                      " not checked");
     }
   }
 
  private:
   // Reports a reference that did not resolve, unless a missing include file may hold it.
-  void Reference(const SourceLoc& loc, const std::string& attribute, const DeckIndex::Resolution& r) {
+  void Reference(const SourceLoc& loc, const std::string& attribute,
+                 const DeckIndex::Resolution& r) {
     if (r.error.empty()) return;
     if (r.unchecked) {
       ++unchecked_;
@@ -89,8 +92,8 @@ class SchemaChecker {
       bool allowed = false;
       for (std::string_view c : parent->children) allowed = allowed || c == n.name;
       if (!allowed) {
-        diag_.Error(ix_.Loc(e), "<" + n.name + "> is not allowed inside <" +
-                                    ix_.at(x.parent).node->name + ">");
+        diag_.Error(ix_.Loc(e),
+                    "<" + n.name + "> is not allowed inside <" + ix_.at(x.parent).node->name + ">");
       }
     }
 
@@ -121,27 +124,32 @@ class SchemaChecker {
         for (const std::string& alt : alternatives) count += ix_.at(c).node->name == alt;
       }
       if (count != 1) {
-        diag_.Error(ix_.Loc(e), ix_.Describe(e) + (count == 0 ? " needs a child " : " has " +
-                                    std::to_string(count) + " children; it takes exactly one ") +
+        diag_.Error(ix_.Loc(e), ix_.Describe(e) +
+                                    (count == 0 ? " needs a child "
+                                                : " has " + std::to_string(count) +
+                                                      " children; it takes exactly one ") +
                                     "<" + Join(alternatives, "> or <") + ">");
       }
     }
 
     Content(e, spec);
     if (n.name == "CHARACTERISTIC.ENCRYPTED" || n.name == "FUNCTION.ENCRYPTED") {
-      diag_.Error(ix_.Loc(e), ix_.Describe(e) + " holds vendor-encrypted data, which cannot be "
-                                                "read; supply an open " +
-                                  std::string(n.name == "FUNCTION.ENCRYPTED"
-                                                  ? "FUNCTION.XY"
-                                                  : "CHARACTERISTIC.LOAD or CHARACTERISTIC.CONTACT") +
-                                  " with the same NAME and ID instead");
+      diag_.Error(ix_.Loc(e),
+                  ix_.Describe(e) +
+                      " holds vendor-encrypted data, which cannot be "
+                      "read; supply an open " +
+                      std::string(n.name == "FUNCTION.ENCRYPTED"
+                                      ? "FUNCTION.XY"
+                                      : "CHARACTERISTIC.LOAD or CHARACTERISTIC.CONTACT") +
+                      " with the same NAME and ID instead");
     }
     if (n.name == "DEFINE") {
       const std::string_view var = Trim(n.Value("VAR_NAME"));
       if (n.Has("VAR_NAME") && !IsVariableName(var)) {
         diag_.Error(ix_.Loc(e, *n.FindAttribute("VAR_NAME")),
-                    "VAR_NAME '" + Quote(var) + "' is not a valid variable name (a letter or '_' "
-                    "followed by letters, digits and '_')");
+                    "VAR_NAME '" + Quote(var) +
+                        "' is not a valid variable name (a letter or '_' "
+                        "followed by letters, digits and '_')");
       }
     }
   }
@@ -171,13 +179,14 @@ class SchemaChecker {
     if (!ts) return;  // bad TYPE is reported with the attribute
     const Table t = ParseTable(text, *ts, ix_.LocAt(x.document, text_line), diag_);
     // Functions need strictly increasing abscissae.
-    if (type == "XY_PAIR" && x.parent != kNoElement && ix_.at(x.parent).node->name == "FUNCTION.XY") {
+    if (type == "XY_PAIR" && x.parent != kNoElement &&
+        ix_.at(x.parent).node->name == "FUNCTION.XY") {
       for (size_t i = 1; i < t.rows.size(); ++i) {
         if (!(t.rows[i].values[0] > t.rows[i - 1].values[0])) {
           diag_.Error(ix_.LocAt(x.document, t.rows[i].line),
-                      "abscissae of " + ix_.Describe(x.parent) + " must increase: XI = " +
-                          NumberText(t.rows[i].values[0]) + " follows XI = " +
-                          NumberText(t.rows[i - 1].values[0]));
+                      "abscissae of " + ix_.Describe(x.parent) +
+                          " must increase: XI = " + NumberText(t.rows[i].values[0]) +
+                          " follows XI = " + NumberText(t.rows[i - 1].values[0]));
           break;
         }
       }
@@ -206,7 +215,8 @@ class SchemaChecker {
       const std::string which =
           r.values.size() > 1 ? " (value " + std::to_string(i + 1) + ")" : std::string();
       if (!std::isfinite(v)) {
-        diag_.Error(loc, a.name + which + " is not a finite number ('" + Quote(Trim(a.value)) + "')");
+        diag_.Error(loc,
+                    a.name + which + " is not a finite number ('" + Quote(Trim(a.value)) + "')");
         return;
       }
       if (as.type == ValueType::kInteger && v != std::floor(v)) {
@@ -230,7 +240,8 @@ class SchemaChecker {
         if (a.value.find('#') == std::string::npos && !ParseInteger(Trim(a.value))) {
           const EvalResult r = ix_.EvaluateList(e, a.value);
           if (!r.ok) {
-            return diag_.Error(loc, a.name + " must be an integer, got '" + Quote(Trim(a.value)) + "'");
+            return diag_.Error(loc,
+                               a.name + " must be an integer, got '" + Quote(Trim(a.value)) + "'");
           }
         }
         [[fallthrough]];
@@ -264,7 +275,8 @@ class SchemaChecker {
         const std::string v = ix_.SubstituteText(e, a.value, &err);
         if (!err.empty()) return diag_.Error(loc, "bad value of " + a.name + ": " + err);
         const std::vector<std::string_view> items = SplitWhitespace(v);
-        if (items.empty()) return diag_.Error(loc, a.name + " is empty; it lists " + RefClassList(as.refs));
+        if (items.empty())
+          return diag_.Error(loc, a.name + " is empty; it lists " + RefClassList(as.refs));
         for (std::string_view item : items) {
           if (item == "ALL") {
             if (!as.allow_all) diag_.Error(loc, a.name + " does not accept ALL");
@@ -312,14 +324,16 @@ class SchemaChecker {
         if (expect_operand || depth == 0) return diag_.Error(loc, a.name + ": unexpected ')'");
         --depth;
       } else if (t == "AND" || t == "OR") {
-        if (expect_operand) return diag_.Error(loc, a.name + ": " + std::string(t) + " without a left operand");
+        if (expect_operand)
+          return diag_.Error(loc, a.name + ": " + std::string(t) + " without a left operand");
         expect_operand = true;
       } else if (t == "NOT") {
         if (!expect_operand) return diag_.Error(loc, a.name + ": NOT where AND or OR is expected");
       } else {
         if (!expect_operand) {
-          return diag_.Error(loc, a.name + ": '" + Quote(t) + "' follows an operand; join "
-                                                            "switches with AND or OR");
+          return diag_.Error(loc, a.name + ": '" + Quote(t) +
+                                      "' follows an operand; join "
+                                      "switches with AND or OR");
         }
         Reference(loc, a.name, ix_.Resolve(e, t, kRefSwitch));
         expect_operand = false;

@@ -21,11 +21,9 @@ std::string Num(double v) {
   return buf;
 }
 
-
-
 // The evaluated numbers of an attribute, or nullopt when absent or malformed.
-std::optional<std::vector<double>> Numbers(const DeckIndex& ix, ElementIndex e, std::string_view attr,
-                                           size_t count) {
+std::optional<std::vector<double>> Numbers(const DeckIndex& ix, ElementIndex e,
+                                           std::string_view attr, size_t count) {
   const Attribute* a = ix.at(e).node->FindAttribute(attr);
   if (!a) return std::nullopt;
   const EvalResult r = ix.EvaluateList(e, a->value);
@@ -41,7 +39,8 @@ std::optional<double> Number(const DeckIndex& ix, ElementIndex e, std::string_vi
   return v ? std::optional<double>((*v)[0]) : std::nullopt;
 }
 
-ElementIndex ResolveQuietly(const DeckIndex& ix, ElementIndex e, std::string_view attr, uint32_t cls) {
+ElementIndex ResolveQuietly(const DeckIndex& ix, ElementIndex e, std::string_view attr,
+                            uint32_t cls) {
   const Attribute* a = ix.at(e).node->FindAttribute(attr);
   if (!a) return kNoElement;
   const std::string v = ix.SubstituteText(e, a->value, nullptr);
@@ -100,18 +99,19 @@ void CheckStructure(const DeckIndex& ix, Diagnostics& diag) {
     if (ix.at(b).node->name != "BODY.RIGID") continue;
     const auto it = joints_of_body.find(b);
     if (it == joints_of_body.end()) {
-      diag.Error(ix.Loc(b), ix.Describe(b) + " has no joint: every body hangs from a joint "
-                                             "(its CRDSYS_OBJECT_2.MB) to a parent body or the "
-                                             "reference space");
+      diag.Error(ix.Loc(b), ix.Describe(b) +
+                                " has no joint: every body hangs from a joint "
+                                "(its CRDSYS_OBJECT_2.MB) to a parent body or the "
+                                "reference space");
       continue;
     }
     parent_joint[b] = it->second[0];
     for (size_t k = 1; k < it->second.size(); ++k) {
-      diag.Error(ix.Loc(it->second[k]),
-                 ix.Describe(it->second[k]) + " makes " + ix.Describe(b) +
-                     " the child of a second joint; it already hangs from " +
-                     ix.Describe(it->second[0]) + " (" + FormatLoc(ix.Loc(it->second[0])) +
-                     "); a body has one parent joint");
+      diag.Error(ix.Loc(it->second[k]), ix.Describe(it->second[k]) + " makes " + ix.Describe(b) +
+                                            " the child of a second joint; it already hangs from " +
+                                            ix.Describe(it->second[0]) + " (" +
+                                            FormatLoc(ix.Loc(it->second[0])) +
+                                            "); a body has one parent joint");
     }
   }
 
@@ -135,9 +135,10 @@ void CheckStructure(const DeckIndex& ix, Diagnostics& diag) {
         bool in_cycle = false;
         for (ElementIndex c : chain) {
           in_cycle = in_cycle || c == b;
-          if (in_cycle) text += Trim(ix.at(c).node->Value("NAME")).empty()
-                                    ? ix.at(c).node->name + " -> "
-                                    : std::string(Trim(ix.at(c).node->Value("NAME"))) + " -> ";
+          if (in_cycle)
+            text += Trim(ix.at(c).node->Value("NAME")).empty()
+                        ? ix.at(c).node->name + " -> "
+                        : std::string(Trim(ix.at(c).node->Value("NAME"))) + " -> ";
         }
         text += std::string(Trim(ix.at(b).node->Value("NAME")));
         diag.Error(ix.Loc(parent_joint[b]), "joint cycle: " + text +
@@ -174,16 +175,18 @@ void CheckStructure(const DeckIndex& ix, Diagnostics& diag) {
     for (ElementIndex e = 0; e < n; ++e) {
       if (ix.at(e).system != s) continue;
       has_body = has_body || ix.at(e).node->name == "BODY.RIGID";
-      if (IsJoint(ix.at(e)) && ix.FindChild(e, "CRDSYS_OBJECT_1.REF") != kNoElement) has_root = true;
-      if (IsJoint(ix.at(e)) && parent_body_of_joint.count(e) && parent_body_of_joint[e] != kNoElement &&
-          ix.at(parent_body_of_joint[e]).system != s) {
+      if (IsJoint(ix.at(e)) && ix.FindChild(e, "CRDSYS_OBJECT_1.REF") != kNoElement)
+        has_root = true;
+      if (IsJoint(ix.at(e)) && parent_body_of_joint.count(e) &&
+          parent_body_of_joint[e] != kNoElement && ix.at(parent_body_of_joint[e]).system != s) {
         has_root = true;
       }
     }
     if (has_body && !has_root) {
-      diag.Error(ix.Loc(s), ix.Describe(s) + " does not connect to the reference space: none of "
-                                             "its joints has a CRDSYS_OBJECT_1.REF or a parent "
-                                             "body in another system");
+      diag.Error(ix.Loc(s), ix.Describe(s) +
+                                " does not connect to the reference space: none of "
+                                "its joints has a CRDSYS_OBJECT_1.REF or a parent "
+                                "body in another system");
     }
   }
 }
@@ -230,12 +233,16 @@ void CheckPhysics(const DeckIndex& ix, Diagnostics& diag) {
       const Eigen::Vector3d p = es.eigenvalues();
       const SourceLoc loc = ix.Loc(e, *node.FindAttribute("INERTIA"));
       if (p.minCoeff() <= 0) {
-        diag.Error(loc, "inertia of " + ix.Describe(e) + " is not positive definite (principal "
-                        "moments " + Num(p[0]) + ", " + Num(p[1]) + ", " + Num(p[2]) + " kg*m^2)");
+        diag.Error(loc, "inertia of " + ix.Describe(e) +
+                            " is not positive definite (principal "
+                            "moments " +
+                            Num(p[0]) + ", " + Num(p[1]) + ", " + Num(p[2]) + " kg*m^2)");
       } else if (p[2] > (p[0] + p[1]) * (1 + 1e-9)) {
-        diag.Error(loc, "inertia of " + ix.Describe(e) + " violates the triangle inequality: the "
-                        "principal moment " + Num(p[2]) + " exceeds the sum of the others " +
-                        Num(p[0]) + " + " + Num(p[1]) + " kg*m^2; no mass distribution has it");
+        diag.Error(loc, "inertia of " + ix.Describe(e) +
+                            " violates the triangle inequality: the "
+                            "principal moment " +
+                            Num(p[2]) + " exceeds the sum of the others " + Num(p[0]) + " + " +
+                            Num(p[1]) + " kg*m^2; no mass distribution has it");
       }
     } else if (tag == "SURFACE.PLANE") {
       const auto a = Numbers(ix, e, "POINT_1", 3), b = Numbers(ix, e, "POINT_2", 3),
@@ -244,15 +251,17 @@ void CheckPhysics(const DeckIndex& ix, Diagnostics& diag) {
       const Eigen::Vector3d u = Vec(*b) - Vec(*a), w = Vec(*c) - Vec(*a);
       const double scale = std::max({u.squaredNorm(), w.squaredNorm(), 1e-300});
       if (u.cross(w).norm() <= 1e-9 * scale) {
-        diag.Error(ix.Loc(e), ix.Describe(e) + " is degenerate: POINT_1, POINT_2 and POINT_3 are "
-                                               "collinear or coincide, so they span no plane");
+        diag.Error(ix.Loc(e), ix.Describe(e) +
+                                  " is degenerate: POINT_1, POINT_2 and POINT_3 are "
+                                  "collinear or coincide, so they span no plane");
       }
     } else if (tag == "CONTROL_ANALYSIS.TIME") {
       const double t0 = Number(ix, e, "TIME_START").value_or(0.0);
       const auto t1 = Number(ix, e, "TIME_END");
       const auto dt = Number(ix, e, "TIME_STEP");
       if (t1 && *t1 <= t0) {
-        diag.Error(ix.Loc(e), "TIME_END " + Num(*t1) + " s is not after TIME_START " + Num(t0) + " s");
+        diag.Error(ix.Loc(e),
+                   "TIME_END " + Num(*t1) + " s is not after TIME_START " + Num(t0) + " s");
       } else if (t1 && dt && *dt > 0 && *dt > *t1 - t0) {
         diag.Warning(ix.Loc(e), "TIME_STEP " + Num(*dt) + " s is longer than the analysed time " +
                                     Num(*t1 - t0) + " s");
@@ -264,16 +273,19 @@ void CheckPhysics(const DeckIndex& ix, Diagnostics& diag) {
       R << (*m)[0], (*m)[1], (*m)[2], (*m)[3], (*m)[4], (*m)[5], (*m)[6], (*m)[7], (*m)[8];
       const double err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
       if (err > 1e-3 || R.determinant() < 0) {
-        diag.Error(ix.Loc(e), "MATRIX of " + ix.Describe(e) + " is not a rotation (largest error "
-                              "of R^T R - I is " + Num(err) + ", det " + Num(R.determinant()) + ")");
+        diag.Error(ix.Loc(e), "MATRIX of " + ix.Describe(e) +
+                                  " is not a rotation (largest error "
+                                  "of R^T R - I is " +
+                                  Num(err) + ", det " + Num(R.determinant()) + ")");
       }
     } else if (tag == "ORIENTATION.VECTOR") {
       const auto a = Numbers(ix, e, "VECTOR_1", 3), b = Numbers(ix, e, "VECTOR_2", 3);
       if (!a || !b) continue;
       const Eigen::Vector3d x = Vec(*a), y = Vec(*b);
       if (x.norm() == 0 || y.norm() == 0 || x.cross(y).norm() <= 1e-9 * x.norm() * y.norm()) {
-        diag.Error(ix.Loc(e), ix.Describe(e) + ": VECTOR_1 and VECTOR_2 must be non-zero and not "
-                                               "parallel");
+        diag.Error(ix.Loc(e), ix.Describe(e) +
+                                  ": VECTOR_1 and VECTOR_2 must be non-zero and not "
+                                  "parallel");
       }
     } else if (tag == "INITIAL.JOINT_POS") {
       const ElementIndex j = ResolveQuietly(ix, e, "JOINT", kRefJoint);
@@ -285,11 +297,13 @@ void CheckPhysics(const DeckIndex& ix, Diagnostics& diag) {
       if (dofs.empty()) dofs = "none";
       for (const Attribute& a : node.attributes) {
         const std::string& an = a.name;
-        const bool is_dof = an.size() == 2 && (an[0] == 'D' || an[0] == 'R') && an[1] >= '1' && an[1] <= '3';
+        const bool is_dof =
+            an.size() == 2 && (an[0] == 'D' || an[0] == 'R') && an[1] >= '1' && an[1] <= '3';
         const bool is_q = an.size() == 2 && an[0] == 'Q' && an[1] >= '1' && an[1] <= '7';
         if (is_dof && std::find(jt->dofs.begin(), jt->dofs.end(), an) == jt->dofs.end()) {
           diag.Error(ix.Loc(e, a), an + " does not apply to " + ix.Describe(j) + " (" +
-                                       ix.at(j).node->name + " has the degrees of freedom: " + dofs + ")");
+                                       ix.at(j).node->name +
+                                       " has the degrees of freedom: " + dofs + ")");
         } else if (is_q && an[1] - '0' > jt->q_count) {
           diag.Error(ix.Loc(e, a), an + " does not apply to " + ix.Describe(j) + ", which has " +
                                        std::to_string(jt->q_count) + " generalised coordinates");
@@ -298,14 +312,14 @@ void CheckPhysics(const DeckIndex& ix, Diagnostics& diag) {
           const auto v = Number(ix, e, an);
           if (it != rom.end() && v && (*v < it->second.min || *v > it->second.max)) {
             diag.Warning(ix.Loc(e, a), an + " = " + Num(*v) + " of " + ix.Describe(j) +
-                                           " is outside the range of motion [" + Num(it->second.min) +
-                                           ", " + Num(it->second.max) + "] stated at " +
-                                           FormatLoc(it->second.loc));
+                                           " is outside the range of motion [" +
+                                           Num(it->second.min) + ", " + Num(it->second.max) +
+                                           "] stated at " + FormatLoc(it->second.loc));
           }
         }
       }
-      if (node.Has("ORIENT") &&
-          std::none_of(jt->dofs.begin(), jt->dofs.end(), [](std::string_view d) { return d[0] == 'R'; })) {
+      if (node.Has("ORIENT") && std::none_of(jt->dofs.begin(), jt->dofs.end(),
+                                             [](std::string_view d) { return d[0] == 'R'; })) {
         diag.Error(ix.Loc(e, *node.FindAttribute("ORIENT")),
                    "ORIENT does not apply to " + ix.Describe(j) + ", which has no rotations");
       }
@@ -326,7 +340,8 @@ void CheckHumanModelRules(const DeckIndex& ix, Diagnostics& diag) {
       const Node& node = *ix.at(e).node;
       if (IsJoint(ix.at(e)) && Trim(node.Value("NAME")) == "Human_jnt") is_human = true;
       if (node.name == "INCLUDE") {
-        const std::string base = std::filesystem::path(std::string(Trim(node.Value("FILE")))).filename();
+        const std::string base =
+            std::filesystem::path(std::string(Trim(node.Value("FILE")))).filename();
         if (base.rfind("h_", 0) == 0 && base.size() > 8 &&
             base.compare(base.size() - 8, 8, "_inc.xml") == 0) {
           is_human = true;
@@ -341,36 +356,46 @@ void CheckHumanModelRules(const DeckIndex& ix, Diagnostics& diag) {
   for (size_t k = 0; k < active.size(); ++k) {
     const ElementIndex s = active[k];
     if (k > 0) {
-      diag.Error(ix.Loc(s), ix.Describe(s) + " is a second active human model; a deck holds at "
-                            "most one, because its system ID must be 99 (seed §1.3.1); the first "
-                            "is at " + FormatLoc(ix.Loc(active[0])));
+      diag.Error(ix.Loc(s),
+                 ix.Describe(s) +
+                     " is a second active human model; a deck holds at "
+                     "most one, because its system ID must be 99 (seed §1.3.1); the first "
+                     "is at " +
+                     FormatLoc(ix.Loc(active[0])));
     }
     if (Number(ix, s, "ID") != 99.0) {
-      diag.Error(ix.Loc(s), ix.Describe(s) + " holds an active human model, whose system ID must "
-                            "be 99 (seed §1.3.1); it is '" + Quote(Trim(ix.at(s).node->Value("ID"))) + "'");
+      diag.Error(ix.Loc(s), ix.Describe(s) +
+                                " holds an active human model, whose system ID must "
+                                "be 99 (seed §1.3.1); it is '" +
+                                Quote(Trim(ix.at(s).node->Value("ID"))) + "'");
     }
   }
 
   for (ElementIndex e = 0; e < n; ++e) {
     const Node& node = *ix.at(e).node;
     if (node.name == "CONTROL_ANALYSIS.TIME" && !human.empty()) {
-      const std::string method = node.Has("INT_MTH") ? ix.SubstituteText(e, node.Value("INT_MTH"), nullptr)
-                                                     : std::string("EULER");
+      const std::string method = node.Has("INT_MTH")
+                                     ? ix.SubstituteText(e, node.Value("INT_MTH"), nullptr)
+                                     : std::string("EULER");
       if (method != "EULER") {
-        diag.Warning(ix.Loc(e), "INT_MTH is " + method + "; the human models are validated with "
-                                "EULER (seed §1.3.2)");
+        diag.Warning(ix.Loc(e), "INT_MTH is " + method +
+                                    "; the human models are validated with "
+                                    "EULER (seed §1.3.2)");
       }
       const auto dt = Number(ix, e, "TIME_STEP");
       if (dt && *dt > 1e-5 * (1 + 1e-9)) {
-        diag.Warning(ix.Loc(e), "TIME_STEP " + Num(*dt) + " s is larger than the human models' "
-                                "recommended 1e-05 s (seed §1.3.2)");
+        diag.Warning(ix.Loc(e), "TIME_STEP " + Num(*dt) +
+                                    " s is larger than the human models' "
+                                    "recommended 1e-05 s (seed §1.3.2)");
       }
     }
     if (node.name == "CONTROL_OUTPUT") {
       const auto dt = Number(ix, e, "TIME_STEP");
       if (dt && *dt < 1e-4 * (1 - 1e-9)) {
-        diag.Warning(ix.Loc(e), "output TIME_STEP " + Num(*dt) + " s is below 1e-04 s, which "
-                                "causes problems with filtering of output signals (seed §1.3.5)");
+        diag.Warning(ix.Loc(e),
+                     "output TIME_STEP " + Num(*dt) +
+                         " s is below 1e-04 s, which "
+                         "causes problems with filtering of output signals (seed §1.3.5)");
       }
     }
   }

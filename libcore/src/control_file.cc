@@ -6,12 +6,13 @@
 #include <set>
 
 #include "manikin/core/number.h"
-#include "output_text.h"
 #include "manikin/core/text.h"
+#include "output_text.h"
 
 namespace manikin {
 
-ReadResult<std::vector<ControlFrame>> ReadControlText(std::string_view text, const std::string& file_name) {
+ReadResult<std::vector<ControlFrame>> ReadControlText(std::string_view text,
+                                                      const std::string& file_name) {
   ReadResult<std::vector<ControlFrame>> r;
   std::vector<ControlFrame> frames;
   ControlFrame frame;
@@ -45,7 +46,8 @@ ReadResult<std::vector<ControlFrame>> ReadControlText(std::string_view text, con
     }
     const std::string_view t = Trim(l);
     if (!version) {
-      if (t != "# manikin control 1") return fail("the first line is '" + Quote(t) + "', expected '# manikin control 1'");
+      if (t != "# manikin control 1")
+        return fail("the first line is '" + Quote(t) + "', expected '# manikin control 1'");
       version = true;
       continue;
     }
@@ -63,9 +65,11 @@ ReadResult<std::vector<ControlFrame>> ReadControlText(std::string_view text, con
       }
       const auto time = ParseNumber(w[1].substr(5));
       const auto n = ParseInteger(w[2].substr(8));
-      if (!time || !std::isfinite(*time)) return fail("time '" + Quote(w[1].substr(5)) + "' is not a number");
+      if (!time || !std::isfinite(*time))
+        return fail("time '" + Quote(w[1].substr(5)) + "' is not a number");
       if (!n || *n < 0) return fail("signals '" + Quote(w[2].substr(8)) + "' is not a count");
-      if (!frames.empty() && !(*time > frames.back().time)) return fail("time " + std::string(w[1].substr(5)) + " is not after the previous frame's");
+      if (!frames.empty() && !(*time > frames.back().time))
+        return fail("time " + std::string(w[1].substr(5)) + " is not after the previous frame's");
       frame.time = *time;
       declared = static_cast<size_t>(*n);
       frame_line = line;
@@ -74,10 +78,14 @@ ReadResult<std::vector<ControlFrame>> ReadControlText(std::string_view text, con
       continue;
     }
     if (!open) return fail("a signal line before the first 'frame' line");
-    if (w.size() != 2 || w[0][0] != '/') return fail("expected '/System/.../Signal VALUE', found '" + Quote(t) + "'");
+    if (w.size() != 2 || w[0][0] != '/')
+      return fail("expected '/System/.../Signal VALUE', found '" + Quote(t) + "'");
     const auto v = ParseNumber(w[1]);
-    if (!v || !std::isfinite(*v)) return fail("signal '" + std::string(w[0]) + "': value '" + Quote(w[1]) + "' is not a number");
-    if (!seen.insert(std::string(w[0])).second) return fail("signal '" + std::string(w[0]) + "' is listed twice in the frame");
+    if (!v || !std::isfinite(*v))
+      return fail("signal '" + std::string(w[0]) + "': value '" + Quote(w[1]) +
+                  "' is not a number");
+    if (!seen.insert(std::string(w[0])).second)
+      return fail("signal '" + std::string(w[0]) + "' is listed twice in the frame");
     frame.signals.emplace_back(std::string(w[0]), *v);
   }
   if (!version) {
@@ -88,8 +96,9 @@ ReadResult<std::vector<ControlFrame>> ReadControlText(std::string_view text, con
     if (frame.signals.size() == declared) {
       close();
     } else {
-      r.AddWarning({file_name, frame_line}, "the last frame is unfinished (" + std::to_string(frame.signals.size()) + " of " +
-                                                std::to_string(declared) + " signals) and was dropped");
+      r.AddWarning({file_name, frame_line},
+                   "the last frame is unfinished (" + std::to_string(frame.signals.size()) +
+                       " of " + std::to_string(declared) + " signals) and was dropped");
     }
   }
   r.value = std::move(frames);

@@ -50,7 +50,8 @@ void DeckIndex::Add(const Node& node, int document, ElementIndex parent, Element
     Add(c, document, self, inner_system, diag);
     // An INCLUDE is transparent: the included file's elements belong to our container.
     if (c.name != "INCLUDE") continue;
-    const Document* inc = c.include >= 0 ? &deck_.documents[static_cast<size_t>(c.include)] : nullptr;
+    const Document* inc =
+        c.include >= 0 ? &deck_.documents[static_cast<size_t>(c.include)] : nullptr;
     if (!inc || !inc->parsed || !inc->root() || inc->root()->name != "MADYMO_INCLUDE") {
       unread_includes_.push_back(child);
       continue;
@@ -68,14 +69,15 @@ void DeckIndex::RegisterNames(Diagnostics& diag) {
     const Node& n = *e.node;
 
     // NAME within its container.
-    if (const Attribute* a = n.FindAttribute("NAME"); a && !Trim(a->value).empty() &&
-                                                      n.name != "DEFINE") {
+    if (const Attribute* a = n.FindAttribute("NAME");
+        a && !Trim(a->value).empty() && n.name != "DEFINE") {
       auto& list = names_[{e.parent, std::string(Trim(a->value))}];
       for (ElementIndex other : list) {
         if (SameFamily(e, at(other))) {
           const SourceLoc o = Loc(other);
-          diag.Error(Loc(i, *a), "duplicate NAME '" + std::string(Trim(a->value)) + "': " +
-                                     Describe(other) + " at " + FormatLoc(o) + " has the same name in this container");
+          diag.Error(Loc(i, *a), "duplicate NAME '" + std::string(Trim(a->value)) +
+                                     "': " + Describe(other) + " at " + FormatLoc(o) +
+                                     " has the same name in this container");
           break;
         }
       }
@@ -90,8 +92,7 @@ void DeckIndex::RegisterNames(Diagnostics& diag) {
           if (SameFamily(e, at(other))) {
             const SourceLoc o = Loc(other);
             diag.Error(Loc(i, *a), "duplicate ID " + std::to_string(*id) + ": " + Describe(other) +
-                                       " at " + FormatLoc(o) +
-                                       " has the same ID in this " +
+                                       " at " + FormatLoc(o) + " has the same ID in this " +
                                        (e.system == kNoElement ? "deck" : "system"));
             break;
           }
@@ -105,7 +106,8 @@ void DeckIndex::RegisterNames(Diagnostics& diag) {
       const std::string name(Trim(n.Value("VAR_NAME")));
       if (name.empty() || !IsVariableName(name)) continue;  // the checker reports it
       const ElementIndex scope = DefineScope(i);
-      auto [it, inserted] = defines_.try_emplace({scope, name}, DefineEntry{i, std::string(n.Value("VALUE"))});
+      auto [it, inserted] =
+          defines_.try_emplace({scope, name}, DefineEntry{i, std::string(n.Value("VALUE"))});
       if (!inserted) {
         const std::string_view redefine = Trim(n.Value("REDEFINE"));
         const SourceLoc o = Loc(it->second.element);
@@ -214,7 +216,8 @@ VariableValue DeckIndex::LookupVariable(ElementIndex from, std::string_view name
     // the variable is used, and that place's column follows.
     std::string why = r.error;
     if (const size_t at = why.rfind(" at column "); at != std::string::npos) why.resize(at);
-    v.error = "its VALUE '" + Quote(d->value) + "' (" + FormatLoc(l) + ") is not numeric (" + why + ")";
+    v.error =
+        "its VALUE '" + Quote(d->value) + "' (" + FormatLoc(l) + ") is not numeric (" + why + ")";
   }
   // The cache entry may have been re-created by recursion; look it up again.
   DefineCache& done = define_cache_[d];
@@ -226,11 +229,13 @@ VariableValue DeckIndex::LookupVariable(ElementIndex from, std::string_view name
 std::string DeckIndex::SubstituteText(ElementIndex from, std::string_view value,
                                       std::string* error) const {
   std::string v(Trim(value));
-  for (int depth = 0; depth < 16 && v.size() > 1 && v[0] == '#' && IsVariableName(v.substr(1)); ++depth) {
+  for (int depth = 0; depth < 16 && v.size() > 1 && v[0] == '#' && IsVariableName(v.substr(1));
+       ++depth) {
     const DefineEntry* d = FindDefine(from, v.substr(1), nullptr);
     if (!d) {
-      if (error) *error = "unknown variable '" + v + "' (no DEFINE named '" + v.substr(1) +
-                          "' is visible here)";
+      if (error)
+        *error =
+            "unknown variable '" + v + "' (no DEFINE named '" + v.substr(1) + "' is visible here)";
       return std::string(value);
     }
     v = std::string(Trim(d->value));
@@ -244,7 +249,8 @@ EvalResult DeckIndex::EvaluateList(ElementIndex from, std::string_view value) co
 }
 
 EvalResult DeckIndex::EvaluateScalar(ElementIndex from, std::string_view value) const {
-  return manikin::EvaluateScalar(value, [&](std::string_view n) { return LookupVariable(from, n); });
+  return manikin::EvaluateScalar(value,
+                                 [&](std::string_view n) { return LookupVariable(from, n); });
 }
 
 std::vector<ElementIndex> DeckIndex::Lookup(ElementIndex container, std::string_view name,
@@ -329,7 +335,8 @@ DeckIndex::Resolution DeckIndex::Resolve(ElementIndex from, std::string_view ref
     return r;
   }
   const bool is_path = absolute || parts.size() > 1;
-  ElementIndex container = absolute ? root() : (at(from).parent == kNoElement ? root() : at(from).parent);
+  ElementIndex container =
+      absolute ? root() : (at(from).parent == kNoElement ? root() : at(from).parent);
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
     if (parts[i] == ".") continue;
     if (parts[i] == "..") {
@@ -343,11 +350,11 @@ DeckIndex::Resolution DeckIndex::Resolve(ElementIndex from, std::string_view ref
     const std::vector<ElementIndex> next = Lookup(container, parts[i], 0);
     if (next.empty() && HoldsUnreadInclude(container)) r.unchecked = true;
     if (next.size() != 1) {
-      r.error = next.empty() ? "reference '" + Quote(ref) + "': there is no '" +
-                                   std::string(parts[i]) + "' in " + Path(container) +
-                                   DidYouMean(parts[i], NamesIn(container, ~0u))
-                             : "reference '" + Quote(ref) + "': '" + std::string(parts[i]) +
-                                   "' is ambiguous in " + Path(container);
+      r.error = next.empty()
+                    ? "reference '" + Quote(ref) + "': there is no '" + std::string(parts[i]) +
+                          "' in " + Path(container) + DidYouMean(parts[i], NamesIn(container, ~0u))
+                    : "reference '" + Quote(ref) + "': '" + std::string(parts[i]) +
+                          "' is ambiguous in " + Path(container);
       return r;
     }
     container = next[0];
@@ -382,7 +389,8 @@ DeckIndex::Resolution DeckIndex::Resolve(ElementIndex from, std::string_view ref
   if (!other_class.empty()) {
     r.unchecked = false;
     const SourceLoc l = Loc(other_class[0]);
-    r.error = "'" + Quote(ref) + "' is " + Describe(other_class[0]) + " (" + FormatLoc(l) + "), but a " + wanted + " is needed here";
+    r.error = "'" + Quote(ref) + "' is " + Describe(other_class[0]) + " (" + FormatLoc(l) +
+              "), but a " + wanted + " is needed here";
     return r;
   }
   r.error = "unknown " + wanted + " '" + Quote(ref) + "'" + DidYouMean(last, suggestions) +
@@ -413,7 +421,8 @@ std::string DeckIndex::WhereElse(std::string_view name, uint32_t classes) const 
     const SourceLoc l = Loc(e);
     const ElementIndex sys = at(e).system;
     out += std::string(k ? ";" : "") + " there is " + Describe(e) + " in " +
-           (sys == kNoElement ? std::string("the deck") : Describe(sys)) + " (" + FormatLoc(l) + "): write '" + Path(e) + "'";
+           (sys == kNoElement ? std::string("the deck") : Describe(sys)) + " (" + FormatLoc(l) +
+           "): write '" + Path(e) + "'";
   }
   if (found.size() > 3) out += "; and " + std::to_string(found.size() - 3) + " more";
   return out;

@@ -30,9 +30,8 @@ bool CheckEncoding(std::string_view text, const std::string& path, Diagnostics& 
   while (i < text.size()) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c == 0) {
-      diag.Error({path, LineOf(text, i)},
-                 "file contains binary data (a NUL byte at offset " + std::to_string(i) +
-                     "); a deck must be XML text");
+      diag.Error({path, LineOf(text, i)}, "file contains binary data (a NUL byte at offset " +
+                                              std::to_string(i) + "); a deck must be XML text");
       return false;
     }
     if (c < 0x80) {
@@ -41,9 +40,12 @@ bool CheckEncoding(std::string_view text, const std::string& path, Diagnostics& 
     }
     int n = 0;
     unsigned min = 0;
-    if ((c & 0xE0) == 0xC0) n = 1, min = 0x80;
-    else if ((c & 0xF0) == 0xE0) n = 2, min = 0x800;
-    else if ((c & 0xF8) == 0xF0) n = 3, min = 0x10000;
+    if ((c & 0xE0) == 0xC0)
+      n = 1, min = 0x80;
+    else if ((c & 0xF0) == 0xE0)
+      n = 2, min = 0x800;
+    else if ((c & 0xF8) == 0xF0)
+      n = 3, min = 0x10000;
     bool ok = n > 0;
     unsigned cp = n == 1 ? (c & 0x1F) : n == 2 ? (c & 0x0F) : (c & 0x07);
     for (int k = 1; ok && k <= n; ++k) {
@@ -60,9 +62,8 @@ bool CheckEncoding(std::string_view text, const std::string& path, Diagnostics& 
       if (!reported_utf8) {
         char buf[8];
         std::snprintf(buf, sizeof buf, "0x%02X", c);
-        diag.Error({path, LineOf(text, i)},
-                   std::string("invalid UTF-8 byte ") + buf +
-                       " (decks are UTF-8; re-save the file as UTF-8)");
+        diag.Error({path, LineOf(text, i)}, std::string("invalid UTF-8 byte ") + buf +
+                                                " (decks are UTF-8; re-save the file as UTF-8)");
         reported_utf8 = true;
       }
       ++i;
@@ -105,16 +106,15 @@ class Reader {
     tinyxml2::XMLDocument xml(/*processEntities=*/true, tinyxml2::PRESERVE_WHITESPACE);
     if (xml.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
       if (xml.ErrorID() == tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED) {
-        diag_.Error({path, xml.ErrorLineNum()},
-                    "elements are nested more than " + std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) +
-                        " deep; a deck is never that deep");
+        diag_.Error({path, xml.ErrorLineNum()}, "elements are nested more than " +
+                                                    std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) +
+                                                    " deep; a deck is never that deep");
         return;
       }
       const XmlScanError e = ScanXmlForError(text);
       if (e.found) {
-        diag_.Error({path, e.line},
-                    "XML is not well formed: " + e.message + " (column " + std::to_string(e.column) +
-                        ")");
+        diag_.Error({path, e.line}, "XML is not well formed: " + e.message + " (column " +
+                                        std::to_string(e.column) + ")");
       } else {
         diag_.Error({path, xml.ErrorLineNum()},
                     std::string("XML is not well formed: ") + TinyxmlErrorText(xml.ErrorID()));
@@ -137,14 +137,14 @@ class Reader {
     if (!options_.root_element.empty() && !expect_include) {
       if (root->name != options_.root_element) {
         diag_.Error({path, root->line}, "root element is <" + Quote(root->name) + ">, expected <" +
-                                             std::string(options_.root_element) + ">");
+                                            std::string(options_.root_element) + ">");
       }
       return;
     }
     if (root->name != "MADYMO" && root->name != "MADYMO_INCLUDE") {
       diag_.Error({path, root->line}, "root element is <" + Quote(root->name) +
-                                           ">; a deck starts with <MADYMO> and an include file "
-                                           "with <MADYMO_INCLUDE>");
+                                          ">; a deck starts with <MADYMO> and an include file "
+                                          "with <MADYMO_INCLUDE>");
       return;
     }
     if (expect_include && root->name != "MADYMO_INCLUDE") {
@@ -171,8 +171,8 @@ class Reader {
         std::string value = a->Value();
         if (value.size() > options_.max_attribute_bytes) {
           diag_.Error({path, a->GetLineNum()},
-                      "attribute " + std::string(a->Name()) + " is " + std::to_string(value.size()) +
-                          " bytes long, over the limit of " +
+                      "attribute " + std::string(a->Name()) + " is " +
+                          std::to_string(value.size()) + " bytes long, over the limit of " +
                           std::to_string(options_.max_attribute_bytes) + " bytes");
           value.clear();
         }
@@ -221,7 +221,8 @@ class Reader {
       if (child.kind != NodeKind::kElement) continue;
       if (child.name == "INCLUDE") {
         Include(doc, child);
-      } else if (child.name != "DISABLE" && child.name != "TYPEDEFS") {  // vendor typedefs are not read
+      } else if (child.name != "DISABLE" &&
+                 child.name != "TYPEDEFS") {  // vendor typedefs are not read
         ResolveIncludes(doc, child);
       }
     }
@@ -247,8 +248,8 @@ class Reader {
     }
     if (static_cast<int>(chain_.size()) > options_.max_include_depth) {
       diag_.Error({including, inc.line}, "includes nested more than " +
-                                             std::to_string(options_.max_include_depth) +
-                                             " deep" + IncludedFrom());
+                                             std::to_string(options_.max_include_depth) + " deep" +
+                                             IncludedFrom());
       return;
     }
 
@@ -256,9 +257,11 @@ class Reader {
     std::error_code dir_ec;
     if (!in || fs::is_directory(path, dir_ec)) {
       std::string looked = path;
-      for (const std::string& d : options_.include_dirs) looked += ", " + (fs::path(d) / file).string();
-      diag_.Error({including, inc.line}, "cannot open include file '" + file + "' (looked for " + looked + ")" +
-                                             IncludedFrom() + "; if it is in another folder, give it with -I DIR");
+      for (const std::string& d : options_.include_dirs)
+        looked += ", " + (fs::path(d) / file).string();
+      diag_.Error({including, inc.line}, "cannot open include file '" + file + "' (looked for " +
+                                             looked + ")" + IncludedFrom() +
+                                             "; if it is in another folder, give it with -I DIR");
       return;
     }
     std::ostringstream ss;

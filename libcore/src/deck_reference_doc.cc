@@ -23,16 +23,19 @@ std::string Anchor(std::string_view name) {
 
 std::string TypeText(const AttributeSpec& a) {
   switch (a.type) {
-    case ValueType::kReals: return std::to_string(a.count) + " reals";
+    case ValueType::kReals:
+      return std::to_string(a.count) + " reals";
     case ValueType::kEnum: {
       std::string s;
       for (char c : a.choices) s += c == '|' ? std::string(", ") : std::string(1, c);
       return "one of " + s;
     }
-    case ValueType::kRef: return "reference to a " + RefClassList(a.refs);
+    case ValueType::kRef:
+      return "reference to a " + RefClassList(a.refs);
     case ValueType::kRefList:
       return "references to " + RefClassList(a.refs) + (a.allow_all ? " (or ALL)" : "");
-    default: return std::string(ValueTypeName(a.type));
+    default:
+      return std::string(ValueTypeName(a.type));
   }
 }
 
@@ -72,7 +75,8 @@ void WriteDeckReference(std::ostream& out) {
     out << "\n## " << g << "\n";
     for (const ElementSpec* e : by_group[g]) {
       out << "\n### " << e->name << "\n\n" << e->meaning << ".\n";
-      if (e->ref_class != kRefNone) out << "\nReferred to as: " << RefClassList(e->ref_class) << ".\n";
+      if (e->ref_class != kRefNone)
+        out << "\nReferred to as: " << RefClassList(e->ref_class) << ".\n";
       if (!e->attributes.empty()) {
         out << "\n| attribute | type | unit | default | range | required | meaning |\n"
             << "|---|---|---|---|---|---|---|\n";
@@ -83,9 +87,14 @@ void WriteDeckReference(std::ostream& out) {
         }
       }
       switch (e->content) {
-        case Content::kTable: out << "\nContent: a CDATA table.\n"; break;
-        case Content::kText: out << "\nContent: text or CDATA.\n"; break;
-        case Content::kElements: break;
+        case Content::kTable:
+          out << "\nContent: a CDATA table.\n";
+          break;
+        case Content::kText:
+          out << "\nContent: text or CDATA.\n";
+          break;
+        case Content::kElements:
+          break;
       }
       if (!e->children.empty()) {
         out << "\nChildren:";
@@ -107,7 +116,8 @@ void WriteDeckReference(std::ostream& out) {
   for (const char* t : {"XY_PAIR", "COORDINATE.CARTESIAN", "ELEMENT.TRIAD3", "ELEMENT.QUAD4"}) {
     const TableSpec* ts = FindTableSpec(t);
     std::string ints;
-    for (size_t i = 0; i < ts->integer_column.size(); ++i) ints += ts->integer_column[i] ? "I" : "R";
+    for (size_t i = 0; i < ts->integer_column.size(); ++i)
+      ints += ts->integer_column[i] ? "I" : "R";
     out << "| " << t << " | " << Cell("`| " + std::string(ts->header) + " |`") << " | " << ints
         << " |\n";
   }

@@ -17,9 +17,15 @@ namespace {
 void Escape(std::ostream& out, const std::string& s, bool attribute) {
   for (char c : s) {
     switch (c) {
-      case '&': out << "&amp;"; break;
-      case '<': out << "&lt;"; break;
-      case '>': out << "&gt;"; break;
+      case '&':
+        out << "&amp;";
+        break;
+      case '<':
+        out << "&lt;";
+        break;
+      case '>':
+        out << "&gt;";
+        break;
       case '"':
         if (attribute) {
           out << "&quot;";
@@ -27,7 +33,8 @@ void Escape(std::ostream& out, const std::string& s, bool attribute) {
           out << c;
         }
         break;
-      default: out << c;
+      default:
+        out << c;
     }
   }
 }
@@ -154,7 +161,9 @@ std::string WriteFilesAtomically(const std::vector<std::pair<std::string, std::s
     if (ec) {
       remove_tmps(k);
       return "cannot rename " + tmps[k].string() + " to " + files[k].first + ": " + ec.message() +
-             (k ? " (" + std::to_string(k) + " of the " + std::to_string(files.size()) + " files were written)" : "");
+             (k ? " (" + std::to_string(k) + " of the " + std::to_string(files.size()) +
+                      " files were written)"
+                : "");
     }
   }
   return "";

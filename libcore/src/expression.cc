@@ -10,9 +10,7 @@ namespace manikin {
 
 namespace {
 
-bool IsNameStart(char c) {
-  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_';
-}
+bool IsNameStart(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; }
 bool IsNameChar(char c) { return IsNameStart(c) || (c >= '0' && c <= '9'); }
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 
@@ -66,9 +64,7 @@ class Parser {
     throw ParseError{what + " at column " + std::to_string(pos_ + 1)};
   }
   bool AtEnd() const { return pos_ >= s_.size(); }
-  char Peek(size_t ahead = 0) const {
-    return pos_ + ahead < s_.size() ? s_[pos_ + ahead] : '\0';
-  }
+  char Peek(size_t ahead = 0) const { return pos_ + ahead < s_.size() ? s_[pos_ + ahead] : '\0'; }
   void SkipSpace() {
     while (!AtEnd() && IsSpace(s_[pos_])) ++pos_;
   }
@@ -192,7 +188,8 @@ class Parser {
       if (n == 0) Fail("bad number");
       const double v = *ParseNumber(s_.substr(pos_, n));
       pos_ += n;
-      if (IsNameChar(Peek()) || Peek() == '.') Fail("bad number '" + Quote(s_.substr(at, 12)) + "'");
+      if (IsNameChar(Peek()) || Peek() == '.')
+        Fail("bad number '" + Quote(s_.substr(at, 12)) + "'");
       return v;
     }
     if (IsNameStart(c)) {

@@ -100,7 +100,8 @@ double PiecewiseLinear::TableSlope(double u) const {
 
 double PiecewiseLinear::Evaluate(double x) const {
   // Most functions are used unscaled: skip the division (the result is the same).
-  if (scale_.x_scale == 1.0 && scale_.x_offset == 0.0 && scale_.y_scale == 1.0 && scale_.y_offset == 0.0) {
+  if (scale_.x_scale == 1.0 && scale_.x_offset == 0.0 && scale_.y_scale == 1.0 &&
+      scale_.y_offset == 0.0) {
     return TableValue(x);
   }
   const double u = x / scale_.x_scale - scale_.x_offset;

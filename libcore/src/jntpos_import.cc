@@ -36,12 +36,14 @@ struct Edit {
 
 // Where `name="value"` sits on line `line` (1-based) of `text`: the byte range of the value
 // and of the whole attribute, or false.
-bool FindAttribute(const std::string& text, const std::vector<size_t>& line_start, int line, const std::string& name,
-                   size_t* value_begin, size_t* value_end, size_t* attr_begin) {
+bool FindAttribute(const std::string& text, const std::vector<size_t>& line_start, int line,
+                   const std::string& name, size_t* value_begin, size_t* value_end,
+                   size_t* attr_begin) {
   if (line < 1 || static_cast<size_t>(line) > line_start.size()) return false;
   const size_t from = line_start[line - 1];
   const size_t to = static_cast<size_t>(line) < line_start.size() ? line_start[line] : text.size();
-  for (size_t p = text.find(name, from); p != std::string::npos && p < to; p = text.find(name, p + 1)) {
+  for (size_t p = text.find(name, from); p != std::string::npos && p < to;
+       p = text.find(name, p + 1)) {
     if (p > from && !std::isspace(static_cast<unsigned char>(text[p - 1]))) continue;
     size_t q = p + name.size();
     while (q < to && (text[q] == ' ' || text[q] == '\t')) ++q;
@@ -62,14 +64,17 @@ bool FindAttribute(const std::string& text, const std::vector<size_t>& line_star
 
 }  // namespace
 
-std::optional<JntposImport> ImportJointPositions(const std::string& deck_path, const std::vector<JntposFrame>& frames,
-                                                 const JntposImportOptions& options, Diagnostics& diag) {
+std::optional<JntposImport> ImportJointPositions(const std::string& deck_path,
+                                                 const std::vector<JntposFrame>& frames,
+                                                 const JntposImportOptions& options,
+                                                 Diagnostics& diag) {
   if (frames.empty()) {
     diag.Error({deck_path, 0}, "the JNTPOS file has no complete frame to import");
     return std::nullopt;
   }
   // The frame: the last, or the one nearest the time asked for.
-  const JntposFrame& frame = frames[options.time ? NearestFrame(frames, *options.time) : frames.size() - 1];
+  const JntposFrame& frame =
+      frames[options.time ? NearestFrame(frames, *options.time) : frames.size() - 1];
   std::ifstream in(deck_path, std::ios::binary);
   if (!in) {
     diag.Error({deck_path, 0}, "cannot open the user file");
@@ -100,7 +105,8 @@ std::optional<JntposImport> ImportJointPositions(const std::string& deck_path, c
   for (ElementIndex e : ix.ElementsNamed("RANGE_OF_MOTION")) {
     const Node& n = *ix.at(e).node;
     const ElementIndex j = ix.Resolve(e, Trim(n.Value("JOINT")), kRefJoint).element;
-    const EvalResult lo = ix.EvaluateScalar(e, n.Value("MIN")), hi = ix.EvaluateScalar(e, n.Value("MAX"));
+    const EvalResult lo = ix.EvaluateScalar(e, n.Value("MIN")),
+                     hi = ix.EvaluateScalar(e, n.Value("MAX"));
     if (j == kNoElement || !lo.ok || !hi.ok) continue;  // the checker reports these
     const SourceLoc loc = ix.Loc(e);
     std::string src(n.Value("SOURCE"));
@@ -118,9 +124,11 @@ std::optional<JntposImport> ImportJointPositions(const std::string& deck_path, c
     const Node& n = *ix.at(e).node;
     const Attribute* joint_attr = n.FindAttribute("JOINT");
     if (!joint_attr) continue;
-    const ElementIndex j = ix.Resolve(e, ix.SubstituteText(e, joint_attr->value, nullptr), kRefJoint).element;
+    const ElementIndex j =
+        ix.Resolve(e, ix.SubstituteText(e, joint_attr->value, nullptr), kRefJoint).element;
     if (j == kNoElement) {
-      result.missing.push_back(std::string(Trim(joint_attr->value)) + " (does not resolve in " + deck_path + ")");
+      result.missing.push_back(std::string(Trim(joint_attr->value)) + " (does not resolve in " +
+                               deck_path + ")");
       continue;
     }
     const std::string path = ix.Path(j);
@@ -132,15 +140,19 @@ std::optional<JntposImport> ImportJointPositions(const std::string& deck_path, c
     }
     const JointDofs& jd = *it->second;
     if (jd.type != ix.at(j).node->name) {
-      result.dof_differs.push_back(path + " is " + ix.at(j).node->name + " in the deck, " + jd.type + " in the JNTPOS file");
+      result.dof_differs.push_back(path + " is " + ix.at(j).node->name + " in the deck, " +
+                                   jd.type + " in the JNTPOS file");
       continue;
     }
     // Attributes of the element that the type does not have.
     bool differs = false;
     for (const Attribute& a : n.attributes) {
-      if (a.name.size() == 2 && (a.name[0] == 'D' || a.name[0] == 'R') && a.name[1] >= '1' && a.name[1] <= '3' &&
-          std::none_of(jd.dofs.begin(), jd.dofs.end(), [&](const auto& d) { return d.first == a.name; })) {
-        result.dof_differs.push_back(path + ": the element has " + a.name + ", the joint's frame in the JNTPOS file has not");
+      if (a.name.size() == 2 && (a.name[0] == 'D' || a.name[0] == 'R') && a.name[1] >= '1' &&
+          a.name[1] <= '3' && std::none_of(jd.dofs.begin(), jd.dofs.end(), [&](const auto& d) {
+            return d.first == a.name;
+          })) {
+        result.dof_differs.push_back(path + ": the element has " + a.name +
+                                     ", the joint's frame in the JNTPOS file has not");
         differs = true;
       }
     }
@@ -149,7 +161,8 @@ std::optional<JntposImport> ImportJointPositions(const std::string& deck_path, c
     const Attribute& last = n.attributes.back();
     size_t last_vb = 0, last_ve = 0, last_ab = 0;
     if (!FindAttribute(text, line_start, last.line, last.name, &last_vb, &last_ve, &last_ab)) {
-      diag.Error({deck_path, last.line}, "cannot find attribute " + last.name + " on its line to write after it");
+      diag.Error({deck_path, last.line},
+                 "cannot find attribute " + last.name + " on its line to write after it");
       failed = true;
       continue;
     }
@@ -159,19 +172,23 @@ std::optional<JntposImport> ImportJointPositions(const std::string& deck_path, c
     const bool own_line = text.find_first_not_of(" \t", line_begin) == last_ab;
     const std::string indent = text.substr(line_begin, last_ab - line_begin);
     const size_t nl = text.find('\n', last_ab);
-    const std::string eol = nl != std::string::npos && nl > 0 && text[nl - 1] == '\r' ? "\r\n" : "\n";
+    const std::string eol =
+        nl != std::string::npos && nl > 0 && text[nl - 1] == '\r' ? "\r\n" : "\n";
     std::string added;
     for (const auto& [dof, value] : jd.dofs) {
       const std::string v = FormatRoundTrip(value);
-      if (const auto r = ranges.find({path, dof}); r != ranges.end() && (value < r->second.lo || value > r->second.hi)) {
-        result.outside_range.push_back(path + " " + dof + " = " + v + " is outside its range of motion [" +
-                                       FormatRoundTrip(r->second.lo) + ", " + FormatRoundTrip(r->second.hi) + "] (" +
-                                       r->second.where + ")");
+      if (const auto r = ranges.find({path, dof});
+          r != ranges.end() && (value < r->second.lo || value > r->second.hi)) {
+        result.outside_range.push_back(
+            path + " " + dof + " = " + v + " is outside its range of motion [" +
+            FormatRoundTrip(r->second.lo) + ", " + FormatRoundTrip(r->second.hi) + "] (" +
+            r->second.where + ")");
       }
       if (const Attribute* a = n.FindAttribute(dof)) {
         size_t vb = 0, ve = 0, ab = 0;
         if (!FindAttribute(text, line_start, a->line, dof, &vb, &ve, &ab)) {
-          diag.Error({deck_path, a->line}, "cannot find attribute " + dof + " on its line to replace its value");
+          diag.Error({deck_path, a->line},
+                     "cannot find attribute " + dof + " on its line to replace its value");
           failed = true;
           continue;
         }
@@ -206,7 +223,8 @@ std::optional<JntposImport> ImportJointPositions(const std::string& deck_path, c
       const Attribute* a = ix.at(e).node->FindAttribute("VALUE");
       size_t vb = 0, ve = 0, ab = 0;
       if (!a || !FindAttribute(text, line_start, a->line, "VALUE", &vb, &ve, &ab)) {
-        diag.Error(ix.Loc(e), "cannot find the VALUE of SIGNAL.CONSTANT '" + path + "' on its line");
+        diag.Error(ix.Loc(e),
+                   "cannot find the VALUE of SIGNAL.CONSTANT '" + path + "' on its line");
         failed = true;
         continue;
       }
@@ -222,7 +240,8 @@ std::optional<JntposImport> ImportJointPositions(const std::string& deck_path, c
     if (!positioned.count(j.path) && !j.dofs.empty()) result.not_positioned.push_back(j.path);
   }
   // Apply the edits from the end, so that earlier offsets stay valid.
-  std::sort(edits.begin(), edits.end(), [](const Edit& a, const Edit& b) { return a.begin > b.begin; });
+  std::sort(edits.begin(), edits.end(),
+            [](const Edit& a, const Edit& b) { return a.begin > b.begin; });
   result.text = text;
   for (const Edit& ed : edits) result.text.replace(ed.begin, ed.end - ed.begin, ed.text);
   return result;

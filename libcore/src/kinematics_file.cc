@@ -368,7 +368,8 @@ void WriteGeometry(hid_t file, const KinematicsGeometry& g) {
       count.push_back(static_cast<int>(s.surfaces.size()));
       members.insert(members.end(), s.surfaces.begin(), s.surfaces.end());
     }
-    WriteStrings(grp.get(), "name", Names(g.groups, [](const KinematicsSurfaceGroup& s) { return s.name; }));
+    WriteStrings(grp.get(), "name",
+                 Names(g.groups, [](const KinematicsSurfaceGroup& s) { return s.name; }));
     WriteArray(grp.get(), "member_count", {n}, count.data());
     WriteStrings(grp.get(), "members", members);
   }

@@ -45,54 +45,96 @@ const AttributeSpec* FindAttributeSpec(const ElementSpec& e, std::string_view na
 
 std::string_view ValueTypeName(ValueType t) {
   switch (t) {
-    case ValueType::kString: return "text";
-    case ValueType::kInteger: return "integer";
-    case ValueType::kReal: return "real";
-    case ValueType::kReals: return "reals";
-    case ValueType::kRealList: return "real list";
-    case ValueType::kEnum: return "choice";
-    case ValueType::kRef: return "reference";
-    case ValueType::kRefList: return "reference list";
-    case ValueType::kFile: return "file";
-    case ValueType::kLogic: return "logic expression";
+    case ValueType::kString:
+      return "text";
+    case ValueType::kInteger:
+      return "integer";
+    case ValueType::kReal:
+      return "real";
+    case ValueType::kReals:
+      return "reals";
+    case ValueType::kRealList:
+      return "real list";
+    case ValueType::kEnum:
+      return "choice";
+    case ValueType::kRef:
+      return "reference";
+    case ValueType::kRefList:
+      return "reference list";
+    case ValueType::kFile:
+      return "file";
+    case ValueType::kLogic:
+      return "logic expression";
   }
   return "?";
 }
 
 std::string_view RefClassName(uint32_t c) {
   switch (c) {
-    case kRefSystem: return "system";
-    case kRefBody: return "body";
-    case kRefJoint: return "joint";
-    case kRefSurface: return "surface";
-    case kRefGroupMb: return "multibody surface group";
-    case kRefGroupFe: return "FE group";
-    case kRefCharLoad: return "load characteristic";
-    case kRefCharContact: return "contact characteristic";
-    case kRefFunction: return "function";
-    case kRefOrientation: return "orientation";
-    case kRefCrdsys: return "coordinate system";
-    case kRefPoint: return "point";
-    case kRefRestraint: return "restraint";
-    case kRefContact: return "contact";
-    case kRefSwitch: return "switch";
-    case kRefSensor: return "sensor";
-    case kRefOutputBody: return "body output";
-    case kRefOutputBodyRel: return "relative body output";
-    case kRefOutputJoint: return "joint constraint output";
-    case kRefOutputContact: return "contact output";
-    case kRefOutputRestraint: return "restraint output";
-    case kRefOutputSensor: return "sensor output";
-    case kRefOutputSwitch: return "switch output";
-    case kRefOutputJointDof: return "joint DOF output";
-    case kRefInjury: return "injury criterion";
-    case kRefBelt: return "belt";
-    case kRefFeModel: return "FE model";
-    case kRefPart: return "FE part";
-    case kRefMaterial: return "material";
-    case kRefProperty: return "property";
-    case kRefDefineGroup: return "define group";
-    default: return "element";
+    case kRefSystem:
+      return "system";
+    case kRefBody:
+      return "body";
+    case kRefJoint:
+      return "joint";
+    case kRefSurface:
+      return "surface";
+    case kRefGroupMb:
+      return "multibody surface group";
+    case kRefGroupFe:
+      return "FE group";
+    case kRefCharLoad:
+      return "load characteristic";
+    case kRefCharContact:
+      return "contact characteristic";
+    case kRefFunction:
+      return "function";
+    case kRefOrientation:
+      return "orientation";
+    case kRefCrdsys:
+      return "coordinate system";
+    case kRefPoint:
+      return "point";
+    case kRefRestraint:
+      return "restraint";
+    case kRefContact:
+      return "contact";
+    case kRefSwitch:
+      return "switch";
+    case kRefSensor:
+      return "sensor";
+    case kRefOutputBody:
+      return "body output";
+    case kRefOutputBodyRel:
+      return "relative body output";
+    case kRefOutputJoint:
+      return "joint constraint output";
+    case kRefOutputContact:
+      return "contact output";
+    case kRefOutputRestraint:
+      return "restraint output";
+    case kRefOutputSensor:
+      return "sensor output";
+    case kRefOutputSwitch:
+      return "switch output";
+    case kRefOutputJointDof:
+      return "joint DOF output";
+    case kRefInjury:
+      return "injury criterion";
+    case kRefBelt:
+      return "belt";
+    case kRefFeModel:
+      return "FE model";
+    case kRefPart:
+      return "FE part";
+    case kRefMaterial:
+      return "material";
+    case kRefProperty:
+      return "property";
+    case kRefDefineGroup:
+      return "define group";
+    default:
+      return "element";
   }
 }
 

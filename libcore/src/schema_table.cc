@@ -51,7 +51,9 @@ AttributeSpec Logic(std::string_view n, std::string_view m) {
   return {.name = n, .type = VT::kLogic, .meaning = m};
 }
 
-AttributeSpec Id() { return Int("ID", "Numeric identifier, unique per element family in a system").In(kAtLeastOne); }
+AttributeSpec Id() {
+  return Int("ID", "Numeric identifier, unique per element family in a system").In(kAtLeastOne);
+}
 AttributeSpec Name() { return Str("NAME", "Name, unique per element family in its container"); }
 AttributeSpec Description() { return Str("DESCRIPTION", "Free text"); }
 
@@ -64,6 +66,8 @@ constexpr uint32_t kOutputs = kRefOutputBody | kRefOutputBodyRel | kRefOutputJoi
                               kRefOutputContact | kRefOutputRestraint | kRefOutputSensor |
                               kRefOutputSwitch | kRefOutputJointDof;
 
+// The tables below are aligned by hand for reading; clang-format leaves them as written.
+// clang-format off
 // Elements that may appear in a system (and in an include file, which is spliced into one).
 const std::vector<std::string_view> kSystemContent = {
     "COMMENT", "DEFINE", "GROUP_DEFINE", "INCLUDE", "DISABLE",
@@ -964,6 +968,7 @@ std::vector<ElementSpec> BuildSchema() {
                .group = "FE models"});
   return s;
 }
+// clang-format on
 
 }  // namespace
 

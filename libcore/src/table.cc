@@ -23,11 +23,14 @@ Table ParseTable(std::string_view text, const TableSpec& spec, const SourceLoc& 
     if (!raw.empty()) {
       if (!have_header) {
         if (raw.size() < 2 || raw.front() != '|' || raw.back() != '|') {
-          diag.Error(loc, "a " + std::string(spec.type) + " table starts with a header line such as "
-                          "'| " + std::string(spec.header) + " |', not '" + Quote(raw) + "'");
+          diag.Error(loc, "a " + std::string(spec.type) +
+                              " table starts with a header line such as "
+                              "'| " +
+                              std::string(spec.header) + " |', not '" + Quote(raw) + "'");
           return t;
         }
-        for (std::string_view h : SplitWhitespace(raw.substr(1, raw.size() - 2))) t.header.emplace_back(h);
+        for (std::string_view h : SplitWhitespace(raw.substr(1, raw.size() - 2)))
+          t.header.emplace_back(h);
         if (t.header.size() != columns) {
           diag.Error(loc, "the header of a " + std::string(spec.type) + " table names " +
                               std::to_string(t.header.size()) + " columns; it has " +
@@ -50,7 +53,8 @@ Table ParseTable(std::string_view text, const TableSpec& spec, const SourceLoc& 
           if (spec.integer_column[c]) {
             const auto v = ParseInteger(cells[c]);
             if (!v) {
-              diag.Error(loc, "column " + t.header[c] + " needs an integer, got '" + Quote(cells[c]) + "'");
+              diag.Error(loc, "column " + t.header[c] + " needs an integer, got '" +
+                                  Quote(cells[c]) + "'");
               ok = false;
             } else {
               row.values.push_back(static_cast<double>(*v));

@@ -11,9 +11,7 @@ bool IsNameStart(char c) {
   return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_' || c == ':' ||
          static_cast<unsigned char>(c) >= 0x80;
 }
-bool IsNameChar(char c) {
-  return IsNameStart(c) || (c >= '0' && c <= '9') || c == '.' || c == '-';
-}
+bool IsNameChar(char c) { return IsNameStart(c) || (c >= '0' && c <= '9') || c == '.' || c == '-'; }
 
 class Scanner {
  public:
@@ -143,7 +141,8 @@ class Scanner {
       const size_t before = pos_;
       SkipSpace();
       if (pos_ >= s_.size()) {
-        return Fail(at, "start tag <" + name + "> is never closed with '>': the file looks truncated");
+        return Fail(at,
+                    "start tag <" + name + "> is never closed with '>': the file looks truncated");
       }
       const char c = s_[pos_];
       if (c == '/' || c == '>') {
@@ -156,7 +155,8 @@ class Scanner {
         if (!empty) open_.push_back({name, LineAt(at)});
         return;
       }
-      if (pos_ == before) return Fail(pos_, "expected white space before the next attribute of <" + name + ">");
+      if (pos_ == before)
+        return Fail(pos_, "expected white space before the next attribute of <" + name + ">");
       const size_t attr_at = pos_;
       const std::string attr = Name();
       if (attr.empty()) {
@@ -168,7 +168,8 @@ class Scanner {
       seen.push_back(attr);
       SkipSpace();
       if (pos_ >= s_.size()) {
-        return Fail(at, "start tag <" + name + "> is never closed with '>': the file looks truncated");
+        return Fail(at,
+                    "start tag <" + name + "> is never closed with '>': the file looks truncated");
       }
       if (s_[pos_] != '=') {
         return Fail(pos_, "expected '=' after attribute name " + attr);
@@ -182,7 +183,8 @@ class Scanner {
       const size_t value_at = pos_;
       ++pos_;
       while (pos_ < s_.size() && s_[pos_] != q) {
-        if (s_[pos_] == '<') return Fail(pos_, "'<' inside the value of attribute " + attr + " (write &lt;)");
+        if (s_[pos_] == '<')
+          return Fail(pos_, "'<' inside the value of attribute " + attr + " (write &lt;)");
         if (s_[pos_] == '&') {
           Entity();
           if (err_.found) return;

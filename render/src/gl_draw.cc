@@ -17,7 +17,8 @@ GlDrawer::GlDrawer(const SceneGeometry& geometry, int width, int height)
   std::string error;
   context_ = CreateOsMesaContext(width, height, &error);
   if (!context_) throw std::runtime_error(error);
-  lists_ = static_cast<unsigned>(glGenLists(static_cast<GLsizei>(std::max<size_t>(1, geometry.meshes.size()))));
+  lists_ = static_cast<unsigned>(
+      glGenLists(static_cast<GLsizei>(std::max<size_t>(1, geometry.meshes.size()))));
   for (size_t k = 0; k < geometry.meshes.size(); ++k) {
     const Mesh& m = geometry.meshes[k];
     glNewList(lists_ + static_cast<GLuint>(k), GL_COMPILE);
@@ -27,7 +28,8 @@ GlDrawer::GlDrawer(const SceneGeometry& geometry, int width, int height)
 }
 
 GlDrawer::~GlDrawer() {
-  if (context_ && context_->MakeCurrent()) glDeleteLists(lists_, static_cast<GLsizei>(std::max<size_t>(1, geometry_.meshes.size())));
+  if (context_ && context_->MakeCurrent())
+    glDeleteLists(lists_, static_cast<GLsizei>(std::max<size_t>(1, geometry_.meshes.size())));
 }
 
 void GlDrawer::DrawMesh(const Mesh& m) {
@@ -35,7 +37,8 @@ void GlDrawer::DrawMesh(const Mesh& m) {
   glEnableClientState(GL_NORMAL_ARRAY);
   glVertexPointer(3, GL_FLOAT, sizeof(Eigen::Vector3f), m.positions.data());
   glNormalPointer(GL_FLOAT, sizeof(Eigen::Vector3f), m.normals.data());
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * m.triangles.size()), GL_UNSIGNED_INT, m.triangles.data());
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * m.triangles.size()), GL_UNSIGNED_INT,
+                 m.triangles.data());
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_VERTEX_ARRAY);
 }
@@ -49,7 +52,8 @@ void Lights() {
   glLoadIdentity();
   const GLfloat key[4] = {-0.35f, 0.55f, 1.0f, 0.0f}, fill[4] = {0.5f, -0.4f, 0.6f, 0.0f};
   const GLfloat key_d[4] = {0.78f, 0.78f, 0.76f, 1}, fill_d[4] = {0.30f, 0.30f, 0.32f, 1};
-  const GLfloat ambient[4] = {0.22f, 0.22f, 0.24f, 1}, spec[4] = {0.18f, 0.18f, 0.18f, 1}, none[4] = {0, 0, 0, 1};
+  const GLfloat ambient[4] = {0.22f, 0.22f, 0.24f, 1}, spec[4] = {0.18f, 0.18f, 0.18f, 1},
+                none[4] = {0, 0, 0, 1};
   glLightfv(GL_LIGHT0, GL_POSITION, key);
   glLightfv(GL_LIGHT0, GL_DIFFUSE, key_d);
   glLightfv(GL_LIGHT0, GL_SPECULAR, spec);
@@ -71,8 +75,10 @@ void Grid(const Eigen::AlignedBox3f& bounds) {
   if (bounds.isEmpty()) return;
   const float extent = std::max(bounds.sizes().x(), bounds.sizes().y());
   float step = std::pow(10.0f, std::floor(std::log10(std::max(extent, 0.1f) / 8.0f)));
-  if (extent / step > 40) step *= 5;
-  else if (extent / step > 20) step *= 2;
+  if (extent / step > 40)
+    step *= 5;
+  else if (extent / step > 20)
+    step *= 2;
   const float x0 = std::floor((bounds.min().x() - 0.25f * extent) / step) * step;
   const float x1 = std::ceil((bounds.max().x() + 0.25f * extent) / step) * step;
   const float y0 = std::floor((bounds.min().y() - 0.25f * extent) / step) * step;
@@ -88,7 +94,8 @@ void Grid(const Eigen::AlignedBox3f& bounds) {
 
 }  // namespace
 
-const std::uint8_t* GlDrawer::Draw(const Scene& scene, const std::vector<Camera>& cameras, const DrawStyle& style) {
+const std::uint8_t* GlDrawer::Draw(const Scene& scene, const std::vector<Camera>& cameras,
+                                   const DrawStyle& style) {
   if (!context_->MakeCurrent()) throw std::runtime_error("cannot make the GL context current");
   glDisable(GL_SCISSOR_TEST);
   glViewport(0, 0, width_, height_);
@@ -136,8 +143,10 @@ const std::uint8_t* GlDrawer::Draw(const Scene& scene, const std::vector<Camera>
           glDisable(GL_CULL_FACE);
           glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
         }
-        if (pass == 0) glColor3f(it.colour.r, it.colour.g, it.colour.b);
-        else glColor3f(0.5f * it.colour.r, 0.5f * it.colour.g, 0.5f * it.colour.b);
+        if (pass == 0)
+          glColor3f(it.colour.r, it.colour.g, it.colour.b);
+        else
+          glColor3f(0.5f * it.colour.r, 0.5f * it.colour.g, 0.5f * it.colour.b);
         glPushMatrix();
         glMultMatrixf(p.X_WS.matrix().data());
         glCallList(lists_ + static_cast<GLuint>(it.mesh));
@@ -151,7 +160,8 @@ const std::uint8_t* GlDrawer::Draw(const Scene& scene, const std::vector<Camera>
       glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
       for (size_t k = 0; k < scene.node_meshes.size(); ++k) {
         const Colour& c = geometry_.node_surfaces[k].colour;
-        glColor3f(pass == 0 ? c.r : 0.5f * c.r, pass == 0 ? c.g : 0.5f * c.g, pass == 0 ? c.b : 0.5f * c.b);
+        glColor3f(pass == 0 ? c.r : 0.5f * c.r, pass == 0 ? c.g : 0.5f * c.g,
+                  pass == 0 ? c.b : 0.5f * c.b);
         DrawMesh(scene.node_meshes[k]);
       }
       glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_FALSE);

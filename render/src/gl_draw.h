@@ -27,7 +27,8 @@ class GlDrawer {
 
   // Draws `scene` with one camera per view (side by side) and returns the RGBA pixels,
   // top row first (valid until the next Draw).
-  const std::uint8_t* Draw(const Scene& scene, const std::vector<Camera>& cameras, const DrawStyle& style);
+  const std::uint8_t* Draw(const Scene& scene, const std::vector<Camera>& cameras,
+                           const DrawStyle& style);
 
  private:
   static void DrawMesh(const Mesh& m);

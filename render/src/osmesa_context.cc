@@ -12,7 +12,8 @@ namespace {
 
 class OsMesaContext final : public GlContext {
  public:
-  OsMesaContext(OSMesaContext ctx, int w, int h) : ctx_(ctx), w_(w), h_(h), pixels_(static_cast<size_t>(w) * h * 4) {}
+  OsMesaContext(OSMesaContext ctx, int w, int h)
+      : ctx_(ctx), w_(w), h_(h), pixels_(static_cast<size_t>(w) * h * 4) {}
   ~OsMesaContext() override { OSMesaDestroyContext(ctx_); }
 
   bool MakeCurrent() override {
@@ -33,8 +34,17 @@ class OsMesaContext final : public GlContext {
 }  // namespace
 
 std::unique_ptr<GlContext> CreateOsMesaContext(int width, int height, std::string* error) {
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
-                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_COMPAT_PROFILE,
+                         0};
   OSMesaContext ctx = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!ctx) {
     if (error) *error = "cannot create an OSMesa context (is libosmesa6 installed?)";
@@ -42,7 +52,9 @@ std::unique_ptr<GlContext> CreateOsMesaContext(int width, int height, std::strin
   }
   auto c = std::make_unique<OsMesaContext>(ctx, width, height);
   if (!c->MakeCurrent()) {
-    if (error) *error = "cannot make an OSMesa context of " + std::to_string(width) + "x" + std::to_string(height) + " current";
+    if (error)
+      *error = "cannot make an OSMesa context of " + std::to_string(width) + "x" +
+               std::to_string(height) + " current";
     return nullptr;
   }
   return c;

@@ -12,8 +12,10 @@
 
 namespace manikin::render {
 
-std::string WritePng(const std::string& path, const std::vector<std::uint8_t>& rgb, int width, int height, int level) {
-  if (rgb.size() != static_cast<size_t>(width) * height * 3) return "WritePng: " + path + ": pixel count does not match the size";
+std::string WritePng(const std::string& path, const std::vector<std::uint8_t>& rgb, int width,
+                     int height, int level) {
+  if (rgb.size() != static_cast<size_t>(width) * height * 3)
+    return "WritePng: " + path + ": pixel count does not match the size";
   FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) return "cannot create " + path;
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
@@ -31,8 +33,9 @@ std::string WritePng(const std::string& path, const std::vector<std::uint8_t>& r
   png_init_io(png, f);
   png_set_compression_level(png, level);
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGB,
-               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
+               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_BASE,
+               PNG_FILTER_TYPE_BASE);
   png_write_info(png, info);
   for (int y = 0; y < height; ++y) {
     png_write_row(png, const_cast<png_bytep>(rgb.data() + static_cast<size_t>(y) * width * 3));

@@ -35,17 +35,19 @@ struct CameraPlan {
   Eigen::AlignedBox3f bounds;                  // of all selected frames (the ground grid)
 };
 
-CameraPlan PlanCameras(const KinematicsFile& file, const SceneGeometry& g, const std::vector<size_t>& frames,
-                       const RenderOptions& o) {
+CameraPlan PlanCameras(const KinematicsFile& file, const SceneGeometry& g,
+                       const std::vector<size_t>& frames, const RenderOptions& o) {
   CameraPlan plan;
   const int nviews = static_cast<int>(o.views.size());
-  const float aspect = static_cast<float>(o.width) / static_cast<float>(nviews) / static_cast<float>(o.height);
+  const float aspect =
+      static_cast<float>(o.width) / static_cast<float>(nviews) / static_cast<float>(o.height);
   std::vector<int> follow(nviews, -1);
   for (int v = 0; v < nviews; ++v) {
-    if (!o.views[v].follow_body.empty()) follow[v] = FindBody(file.geometry, o.views[v].follow_body);
+    if (!o.views[v].follow_body.empty())
+      follow[v] = FindBody(file.geometry, o.views[v].follow_body);
   }
   std::map<int, Eigen::AlignedBox3f> relative;  // followed body -> its system's extent around it
-  Eigen::AlignedBox3f moving;                    // of the surfaces on bodies
+  Eigen::AlignedBox3f moving;                   // of the surfaces on bodies
   for (size_t f : frames) {
     const Scene s = PoseScene(g, file.frames[f]);
     plan.bounds.extend(s.bounds);
@@ -57,7 +59,8 @@ CameraPlan PlanCameras(const KinematicsFile& file, const SceneGeometry& g, const
       for (const PlacedItem& p : s.placed) {
         const SceneItem& it = g.items[p.item];
         if (it.body < 0 || file.geometry.bodies[it.body].system != system) continue;
-        relative[body].extend(Eigen::AlignedBox3f(p.bounds.min() - origin, p.bounds.max() - origin));
+        relative[body].extend(
+            Eigen::AlignedBox3f(p.bounds.min() - origin, p.bounds.max() - origin));
       }
     }
   }
@@ -102,8 +105,8 @@ std::vector<std::uint8_t> Finish(const std::uint8_t* rgba, const RenderOptions& 
 
 void CheckOptions(const KinematicsFile& file, const RenderOptions& o) {
   if (o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192) {
-    throw std::invalid_argument("image size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
-                                " is outside 16x16 .. 8192x8192");
+    throw std::invalid_argument("image size " + std::to_string(o.width) + "x" +
+                                std::to_string(o.height) + " is outside 16x16 .. 8192x8192");
   }
   if (o.views.empty()) throw std::invalid_argument("no view");
   if (file.frames.empty()) throw std::invalid_argument("the kinematics file has no frames");
@@ -130,22 +133,29 @@ SceneGeometry Geometry(const KinematicsFile& file, const RenderOptions& o) {
 
 }  // namespace
 
-std::vector<size_t> SelectFrames(const KinematicsFile& file, std::optional<double> from, std::optional<double> to,
-                                 int every, std::optional<double> fps) {
+std::vector<size_t> SelectFrames(const KinematicsFile& file, std::optional<double> from,
+                                 std::optional<double> to, int every, std::optional<double> fps) {
   if (file.frames.empty()) throw std::invalid_argument("the kinematics file has no frames");
   const double t0 = file.frames.front().time, t1 = file.frames.back().time;
-  auto span = [&] { return " (the run's frames span " + FormatRoundTrip(t0) + " .. " + FormatRoundTrip(t1) + " s)"; };
+  auto span = [&] {
+    return " (the run's frames span " + FormatRoundTrip(t0) + " .. " + FormatRoundTrip(t1) + " s)";
+  };
   const double a = from.value_or(t0), b = to.value_or(t1);
-  if (from && to && *from > *to) throw std::invalid_argument("--from " + FormatRoundTrip(a) + " s is after --to " + FormatRoundTrip(b) + " s");
-  if (every < 1) throw std::invalid_argument("--every " + std::to_string(every) + " must be at least 1");
-  if (fps && !(*fps > 0)) throw std::invalid_argument("--fps " + FormatRoundTrip(*fps) + " must be > 0");
+  if (from && to && *from > *to)
+    throw std::invalid_argument("--from " + FormatRoundTrip(a) + " s is after --to " +
+                                FormatRoundTrip(b) + " s");
+  if (every < 1)
+    throw std::invalid_argument("--every " + std::to_string(every) + " must be at least 1");
+  if (fps && !(*fps > 0))
+    throw std::invalid_argument("--fps " + FormatRoundTrip(*fps) + " must be > 0");
   const double slack = 1e-9 * std::max(1.0, std::abs(t1));
   std::vector<size_t> inside;
   for (size_t i = 0; i < file.frames.size(); ++i) {
     if (file.frames[i].time >= a - slack && file.frames[i].time <= b + slack) inside.push_back(i);
   }
   if (inside.empty()) {
-    throw std::invalid_argument("no frame between " + FormatRoundTrip(a) + " and " + FormatRoundTrip(b) + " s" + span());
+    throw std::invalid_argument("no frame between " + FormatRoundTrip(a) + " and " +
+                                FormatRoundTrip(b) + " s" + span());
   }
   std::vector<size_t> out;
   if (fps) {
@@ -154,7 +164,9 @@ std::vector<size_t> SelectFrames(const KinematicsFile& file, std::optional<doubl
     size_t k = 0;
     for (long n = 0; first + n * step <= last + slack; ++n) {
       const double t = first + n * step;
-      while (k + 1 < inside.size() && std::abs(file.frames[inside[k + 1]].time - t) <= std::abs(file.frames[inside[k]].time - t)) ++k;
+      while (k + 1 < inside.size() && std::abs(file.frames[inside[k + 1]].time - t) <=
+                                          std::abs(file.frames[inside[k]].time - t))
+        ++k;
       if (out.empty() || out.back() != inside[k]) out.push_back(inside[k]);
     }
   } else {
@@ -175,17 +187,21 @@ int FindBody(const KinematicsGeometry& g, const std::string& name) {
   std::string known;
   for (size_t b = 0; b < g.bodies.size() && b < 8; ++b) known += (b ? ", " : "") + g.bodies[b].name;
   if (g.bodies.size() > 8) known += ", ... (" + std::to_string(g.bodies.size()) + " bodies)";
-  if (matches > 1) throw std::invalid_argument("body '" + name + "' is in several systems; give its full name");
-  throw std::invalid_argument("no body '" + name + "' in the kinematics file (bodies: " + known + ")");
+  if (matches > 1)
+    throw std::invalid_argument("body '" + name + "' is in several systems; give its full name");
+  throw std::invalid_argument("no body '" + name + "' in the kinematics file (bodies: " + known +
+                              ")");
 }
 
-RenderResult RenderFrames(const KinematicsFile& file, const std::vector<size_t>& frames, const RenderOptions& o,
-                          const std::string& out_dir, const std::function<void(int, int)>& progress,
-                          const std::function<bool(const std::vector<std::uint8_t>&, int, int)>& ordered) {
+RenderResult RenderFrames(
+    const KinematicsFile& file, const std::vector<size_t>& frames, const RenderOptions& o,
+    const std::string& out_dir, const std::function<void(int, int)>& progress,
+    const std::function<bool(const std::vector<std::uint8_t>&, int, int)>& ordered) {
   namespace fs = std::filesystem;
   CheckOptions(file, o);
   for (size_t f : frames) {
-    if (f >= file.frames.size()) throw std::invalid_argument("frame " + std::to_string(f) + " is not in the file");
+    if (f >= file.frames.size())
+      throw std::invalid_argument("frame " + std::to_string(f) + " is not in the file");
   }
   const auto wall0 = std::chrono::steady_clock::now();
   const SceneGeometry geometry = Geometry(file, o);
@@ -213,12 +229,16 @@ RenderResult RenderFrames(const KinematicsFile& file, const std::vector<size_t>&
       for (size_t k = next++; k < frames.size() && !stop; k = next++) {
         Scene scene = PoseScene(geometry, file.frames[frames[k]]);
         scene.bounds = plan.bounds;  // the grid stays put
-        std::vector<std::uint8_t> rgb = Finish(drawer.Draw(scene, plan.per_frame[k], style), o, scene.time);
-        const std::string name = FrameName(k), path = (fs::path(out_dir) / name).string(), tmp = path + ".tmp";
-        if (std::string err = WritePng(tmp, rgb, o.width, o.height, o.png_level); !err.empty()) throw std::runtime_error(err);
+        std::vector<std::uint8_t> rgb =
+            Finish(drawer.Draw(scene, plan.per_frame[k], style), o, scene.time);
+        const std::string name = FrameName(k), path = (fs::path(out_dir) / name).string(),
+                          tmp = path + ".tmp";
+        if (std::string err = WritePng(tmp, rgb, o.width, o.height, o.png_level); !err.empty())
+          throw std::runtime_error(err);
         std::error_code rename_error;
         fs::rename(tmp, path, rename_error);
-        if (rename_error) throw std::runtime_error("cannot write " + path + ": " + rename_error.message());
+        if (rename_error)
+          throw std::runtime_error("cannot write " + path + ": " + rename_error.message());
         std::unique_lock lock(mutex);
         result.files[k] = name;
         ++done;
@@ -281,23 +301,29 @@ RenderResult RenderFrames(const KinematicsFile& file, const std::vector<size_t>&
   // The manifest: frame index, simulated time, file.
   std::ostringstream m;
   m << "# manikin frames 1\n# " << file.title << " (" << file.deck << ")\nindex,time,file\n";
-  for (size_t k = 0; k < frames.size(); ++k) m << k << ',' << FormatRoundTrip(file.frames[frames[k]].time) << ',' << result.files[k] << '\n';
-  if (std::string err = WriteFileAtomically((fs::path(out_dir) / "manifest.csv").string(), m.str()); !err.empty()) {
+  for (size_t k = 0; k < frames.size(); ++k)
+    m << k << ',' << FormatRoundTrip(file.frames[frames[k]].time) << ',' << result.files[k] << '\n';
+  if (std::string err = WriteFileAtomically((fs::path(out_dir) / "manifest.csv").string(), m.str());
+      !err.empty()) {
     throw std::runtime_error(err);
   }
-  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;
 }
 
-std::vector<std::uint8_t> RenderFrameRgb(const KinematicsFile& file, size_t frame, const RenderOptions& o) {
+std::vector<std::uint8_t> RenderFrameRgb(const KinematicsFile& file, size_t frame,
+                                         const RenderOptions& o) {
   CheckOptions(file, o);
-  if (frame >= file.frames.size()) throw std::invalid_argument("frame " + std::to_string(frame) + " is not in the file");
+  if (frame >= file.frames.size())
+    throw std::invalid_argument("frame " + std::to_string(frame) + " is not in the file");
   const SceneGeometry geometry = Geometry(file, o);
   const CameraPlan plan = PlanCameras(file, geometry, {frame}, o);
   GlDrawer drawer(geometry, o.width, o.height);
   Scene scene = PoseScene(geometry, file.frames[frame]);
   scene.bounds = plan.bounds;
-  return Finish(drawer.Draw(scene, plan.per_frame[0], DrawStyle{o.wireframe, o.grid}), o, scene.time);
+  return Finish(drawer.Draw(scene, plan.per_frame[0], DrawStyle{o.wireframe, o.grid}), o,
+                scene.time);
 }
 
 }  // namespace manikin::render

@@ -18,11 +18,12 @@ constexpr float kPi = std::numbers::pi_v<float>;
 
 Eigen::Isometry3f ToIsometry(const KinematicsPose& p) {
   Eigen::Isometry3f X = Eigen::Isometry3f::Identity();
-  X.linear() = Eigen::Quaternionf(static_cast<float>(p.q[0]), static_cast<float>(p.q[1]), static_cast<float>(p.q[2]),
-                                  static_cast<float>(p.q[3]))
+  X.linear() = Eigen::Quaternionf(static_cast<float>(p.q[0]), static_cast<float>(p.q[1]),
+                                  static_cast<float>(p.q[2]), static_cast<float>(p.q[3]))
                    .normalized()
                    .toRotationMatrix();
-  X.translation() = Eigen::Vector3f(static_cast<float>(p.p[0]), static_cast<float>(p.p[1]), static_cast<float>(p.p[2]));
+  X.translation() = Eigen::Vector3f(static_cast<float>(p.p[0]), static_cast<float>(p.p[1]),
+                                    static_cast<float>(p.p[2]));
   return X;
 }
 
@@ -31,19 +32,23 @@ float SignedPow(float w, float e) { return std::copysign(std::pow(std::abs(w), e
 
 void RequirePositive(const std::string& surface, const char* what, double v) {
   if (!(v > 0) || !std::isfinite(v)) {
-    throw std::invalid_argument("surface " + surface + ": " + what + " " + FormatRoundTrip(v) + " must be finite and > 0");
+    throw std::invalid_argument("surface " + surface + ": " + what + " " + FormatRoundTrip(v) +
+                                " must be finite and > 0");
   }
 }
 
 // Triangles of a (rows + 1) x (columns + 1) vertex grid, counter-clockwise seen from the
 // side the grid's (column, row) tangents' cross product points to. Rows whose vertices all
 // coincide (poles) get no degenerate triangles.
-void GridTriangles(int rows, int columns, bool pole_first, bool pole_last, Mesh& m, std::uint32_t base = 0) {
+void GridTriangles(int rows, int columns, bool pole_first, bool pole_last, Mesh& m,
+                   std::uint32_t base = 0) {
   auto at = [&](int i, int j) { return base + static_cast<std::uint32_t>(i * (columns + 1) + j); };
   for (int i = 0; i < rows; ++i) {
     for (int j = 0; j < columns; ++j) {
-      if (!(pole_first && i == 0)) m.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
-      if (!(pole_last && i == rows - 1)) m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+      if (!(pole_first && i == 0))
+        m.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+      if (!(pole_last && i == rows - 1))
+        m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
     }
   }
 }
@@ -65,7 +70,9 @@ Mesh TessellateEllipsoid(const Eigen::Vector3f& semi_axes, float degree, int seg
     const float v = -kPi / 2 + kPi * static_cast<float>(i) / static_cast<float>(nv);
     for (int j = 0; j <= nu; ++j) {
       const float u = -kPi + 2 * kPi * static_cast<float>(j) / static_cast<float>(nu);
-      const float cv = i == 0 || i == nv ? 0.0f : std::cos(v), sv = i == 0 ? -1.0f : i == nv ? 1.0f : std::sin(v);
+      const float cv = i == 0 || i == nv ? 0.0f : std::cos(v), sv = i == 0    ? -1.0f
+                                                                    : i == nv ? 1.0f
+                                                                              : std::sin(v);
       const Eigen::Vector3f p(semi_axes.x() * SignedPow(cv, e) * SignedPow(std::cos(u), e),
                               semi_axes.y() * SignedPow(cv, e) * SignedPow(std::sin(u), e),
                               semi_axes.z() * SignedPow(sv, e));
@@ -90,7 +97,8 @@ Mesh TessellateCylinder(float radius, float length, int segments) {
   for (int i = 0; i <= 1; ++i) {
     for (int j = 0; j <= nu; ++j) {
       const float u = 2 * kPi * static_cast<float>(j) / static_cast<float>(nu);
-      m.positions.emplace_back(radius * std::cos(u), radius * std::sin(u), (i == 0 ? -0.5f : 0.5f) * length);
+      m.positions.emplace_back(radius * std::cos(u), radius * std::sin(u),
+                               (i == 0 ? -0.5f : 0.5f) * length);
       m.normals.emplace_back(std::cos(u), std::sin(u), 0.0f);
     }
   }
@@ -107,7 +115,8 @@ Mesh TessellateCylinder(float radius, float length, int segments) {
     }
     for (int j = 0; j < nu; ++j) {
       const std::uint32_t a = centre + 1 + static_cast<std::uint32_t>(j), b = a + 1;
-      m.triangles.push_back(cap == 0 ? std::array<std::uint32_t, 3>{centre, b, a} : std::array<std::uint32_t, 3>{centre, a, b});
+      m.triangles.push_back(cap == 0 ? std::array<std::uint32_t, 3>{centre, b, a}
+                                     : std::array<std::uint32_t, 3>{centre, a, b});
     }
   }
   return m;
@@ -117,7 +126,8 @@ Mesh TessellateCylinder(float radius, float length, int segments) {
 Mesh TessellatePlane(const std::array<std::array<double, 3>, 3>& points) {
   Mesh m;
   Eigen::Vector3f p[3];
-  for (int k = 0; k < 3; ++k) p[k] = Eigen::Vector3d(points[k][0], points[k][1], points[k][2]).cast<float>();
+  for (int k = 0; k < 3; ++k)
+    p[k] = Eigen::Vector3d(points[k][0], points[k][1], points[k][2]).cast<float>();
   const Eigen::Vector3f n = (p[1] - p[0]).cross(p[2] - p[0]).normalized();
   m.positions = {p[0], p[1], p[1] + p[2] - p[0], p[2]};
   m.normals.assign(4, n);
@@ -126,10 +136,10 @@ Mesh TessellatePlane(const std::array<std::array<double, 3>, 3>& points) {
 }
 
 Colour PaletteColour(int index) {
-  static const Colour kPalette[] = {{0.86f, 0.60f, 0.45f}, {0.38f, 0.56f, 0.80f}, {0.56f, 0.74f, 0.45f},
-                                    {0.82f, 0.70f, 0.36f}, {0.64f, 0.50f, 0.76f}, {0.42f, 0.72f, 0.74f},
-                                    {0.82f, 0.46f, 0.54f}, {0.70f, 0.62f, 0.48f}, {0.44f, 0.48f, 0.66f},
-                                    {0.62f, 0.62f, 0.62f}};
+  static const Colour kPalette[] = {
+      {0.86f, 0.60f, 0.45f}, {0.38f, 0.56f, 0.80f}, {0.56f, 0.74f, 0.45f}, {0.82f, 0.70f, 0.36f},
+      {0.64f, 0.50f, 0.76f}, {0.42f, 0.72f, 0.74f}, {0.82f, 0.46f, 0.54f}, {0.70f, 0.62f, 0.48f},
+      {0.44f, 0.48f, 0.66f}, {0.62f, 0.62f, 0.62f}};
   constexpr int n = sizeof(kPalette) / sizeof(kPalette[0]);
   return kPalette[((index % n) + n) % n];
 }
@@ -140,10 +150,11 @@ SceneGeometry BuildSceneGeometry(const KinematicsGeometry& g, const SceneOptions
   std::vector<int> body_system;
   for (const KinematicsBody& b : g.bodies) {
     sg.body_names.push_back(b.name);
-    body_system.push_back(system_index.emplace(b.system, static_cast<int>(system_index.size())).first->second);
+    body_system.push_back(
+        system_index.emplace(b.system, static_cast<int>(system_index.size())).first->second);
   }
   const Colour kReference{0.86f, 0.86f, 0.84f};  // the environment (reference space)
-  std::map<std::string, int> group_of;             // surface name -> its first group
+  std::map<std::string, int> group_of;           // surface name -> its first group
   for (size_t k = 0; k < g.groups.size(); ++k) {
     for (const std::string& s : g.groups[k].surfaces) group_of.emplace(s, static_cast<int>(k));
   }
@@ -158,27 +169,37 @@ SceneGeometry BuildSceneGeometry(const KinematicsGeometry& g, const SceneOptions
   };
   auto check_body = [&](const std::string& name, int body) {
     if (body < -1 || body >= static_cast<int>(g.bodies.size())) {
-      throw std::invalid_argument("surface " + name + ": body index " + std::to_string(body) + " out of range");
+      throw std::invalid_argument("surface " + name + ": body index " + std::to_string(body) +
+                                  " out of range");
     }
   };
-  auto add = [&](const std::string& name, int body, Mesh mesh, const Eigen::Isometry3f& X_BS, bool two_sided) {
+  auto add = [&](const std::string& name, int body, Mesh mesh, const Eigen::Isometry3f& X_BS,
+                 bool two_sided) {
     check_body(name, body);
-    SceneItem item{name, body, static_cast<int>(sg.meshes.size()), X_BS,
-                   colour(name, body, static_cast<int>(sg.items.size())), two_sided};
+    SceneItem item{name,
+                   body,
+                   static_cast<int>(sg.meshes.size()),
+                   X_BS,
+                   colour(name, body, static_cast<int>(sg.items.size())),
+                   two_sided};
     sg.meshes.push_back(std::move(mesh));
     sg.items.push_back(std::move(item));
   };
   for (const KinematicsEllipsoid& e : g.ellipsoids) {
     for (int k = 0; k < 3; ++k) RequirePositive(e.name, "semi-axis", e.semi_axes[k]);
     if (!(e.degree >= 2) || !std::isfinite(e.degree)) {
-      throw std::invalid_argument("surface " + e.name + ": degree " + FormatRoundTrip(e.degree) + " must be >= 2");
+      throw std::invalid_argument("surface " + e.name + ": degree " + FormatRoundTrip(e.degree) +
+                                  " must be >= 2");
     }
-    const Eigen::Vector3f axes(static_cast<float>(e.semi_axes[0]), static_cast<float>(e.semi_axes[1]),
+    const Eigen::Vector3f axes(static_cast<float>(e.semi_axes[0]),
+                               static_cast<float>(e.semi_axes[1]),
                                static_cast<float>(e.semi_axes[2]));
-    add(e.name, e.body, TessellateEllipsoid(axes, static_cast<float>(e.degree), o.segments), ToIsometry(e.X_BS), false);
+    add(e.name, e.body, TessellateEllipsoid(axes, static_cast<float>(e.degree), o.segments),
+        ToIsometry(e.X_BS), false);
   }
   for (const KinematicsPlane& p : g.planes) {
-    const Eigen::Vector3d a(p.points[0][0], p.points[0][1], p.points[0][2]), b(p.points[1][0], p.points[1][1], p.points[1][2]),
+    const Eigen::Vector3d a(p.points[0][0], p.points[0][1], p.points[0][2]),
+        b(p.points[1][0], p.points[1][1], p.points[1][2]),
         c(p.points[2][0], p.points[2][1], p.points[2][2]);
     RequirePositive(p.name, "area", (b - a).cross(c - a).norm());
     add(p.name, p.body, TessellatePlane(p.points), Eigen::Isometry3f::Identity(), true);
@@ -186,14 +207,16 @@ SceneGeometry BuildSceneGeometry(const KinematicsGeometry& g, const SceneOptions
   for (const KinematicsCylinder& c : g.cylinders) {
     RequirePositive(c.name, "radius", c.radius);
     RequirePositive(c.name, "length", c.length);
-    add(c.name, c.body, TessellateCylinder(static_cast<float>(c.radius), static_cast<float>(c.length), o.segments),
+    add(c.name, c.body,
+        TessellateCylinder(static_cast<float>(c.radius), static_cast<float>(c.length), o.segments),
         ToIsometry(c.X_BS), false);
   }
   int first = 0;
   for (size_t k = 0; k < g.node_sets.size(); ++k) {
     const KinematicsNodeSet& ns = g.node_sets[k];
     if (!ns.triangles.empty()) {
-      SceneGeometry::NodeSurface s{ns.name, first, {}, PaletteColour(static_cast<int>(system_index.size() + k))};
+      SceneGeometry::NodeSurface s{
+          ns.name, first, {}, PaletteColour(static_cast<int>(system_index.size() + k))};
       for (const auto& t : ns.triangles) {
         s.triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
                                static_cast<std::uint32_t>(t[2])});
@@ -216,7 +239,8 @@ Eigen::AlignedBox3f WorldBounds(const Mesh& mesh, const Eigen::Isometry3f& X_WS)
 Scene PoseScene(const SceneGeometry& g, const KinematicsFrame& frame) {
   if (frame.X_WB.size() != g.body_names.size()) {
     throw std::invalid_argument("frame at t = " + FormatRoundTrip(frame.time) + " s has " +
-                                std::to_string(frame.X_WB.size()) + " body poses; the geometry has " +
+                                std::to_string(frame.X_WB.size()) +
+                                " body poses; the geometry has " +
                                 std::to_string(g.body_names.size()) + " bodies");
   }
   Scene s;
@@ -238,33 +262,38 @@ Scene PoseScene(const SceneGeometry& g, const KinematicsFrame& frame) {
     for (const auto& t : ns.triangles) last = std::max({last, t[0], t[1], t[2]});
     if (ns.first_node + static_cast<size_t>(last) >= frame.p_WN.size()) {
       throw std::invalid_argument("frame at t = " + FormatRoundTrip(frame.time) + " s has " +
-                                  std::to_string(frame.p_WN.size()) + " node positions; surface " + ns.name +
-                                  " needs " + std::to_string(ns.first_node + last + 1));
+                                  std::to_string(frame.p_WN.size()) + " node positions; surface " +
+                                  ns.name + " needs " + std::to_string(ns.first_node + last + 1));
     }
     for (std::uint32_t k = 0; k <= last; ++k) {
       const auto& p = frame.p_WN[ns.first_node + k];
-      m.positions.emplace_back(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]));
+      m.positions.emplace_back(static_cast<float>(p[0]), static_cast<float>(p[1]),
+                               static_cast<float>(p[2]));
     }
     // Smooth normals: the area-weighted sum of the faces around each node.
     m.normals.assign(m.positions.size(), Eigen::Vector3f::Zero());
     for (const auto& t : m.triangles) {
-      const Eigen::Vector3f n = (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
+      const Eigen::Vector3f n =
+          (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
       for (std::uint32_t v : t) m.normals[v] += n;
     }
-    for (Eigen::Vector3f& n : m.normals) n = n.norm() > 0 ? Eigen::Vector3f(n.normalized()) : Eigen::Vector3f(0, 0, 1);
+    for (Eigen::Vector3f& n : m.normals)
+      n = n.norm() > 0 ? Eigen::Vector3f(n.normalized()) : Eigen::Vector3f(0, 0, 1);
     s.bounds.extend(WorldBounds(m, Eigen::Isometry3f::Identity()));
     s.node_meshes.push_back(std::move(m));
   }
   for (const SceneGeometry::NodeLine& nl : g.node_lines) {
     if (static_cast<size_t>(nl.first_node + nl.node_count) > frame.p_WN.size()) {
       throw std::invalid_argument("frame at t = " + FormatRoundTrip(frame.time) + " s has " +
-                                  std::to_string(frame.p_WN.size()) + " node positions; " + nl.name + " needs " +
+                                  std::to_string(frame.p_WN.size()) + " node positions; " +
+                                  nl.name + " needs " +
                                   std::to_string(nl.first_node + nl.node_count));
     }
     std::vector<Eigen::Vector3f> line;
     for (int k = 0; k < nl.node_count; ++k) {
       const auto& p = frame.p_WN[nl.first_node + k];
-      line.emplace_back(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]));
+      line.emplace_back(static_cast<float>(p[0]), static_cast<float>(p[1]),
+                        static_cast<float>(p[2]));
       s.bounds.extend(line.back());
     }
     s.node_lines.push_back(std::move(line));
@@ -272,7 +301,8 @@ Scene PoseScene(const SceneGeometry& g, const KinematicsFrame& frame) {
   return s;
 }
 
-Scene BuildScene(const KinematicsGeometry& geometry, const KinematicsFrame& frame, const SceneOptions& options) {
+Scene BuildScene(const KinematicsGeometry& geometry, const KinematicsFrame& frame,
+                 const SceneOptions& options) {
   return PoseScene(BuildSceneGeometry(geometry, options), frame);
 }
 
@@ -306,13 +336,19 @@ Eigen::Matrix4f Camera::ProjectionMatrix(float aspect) const {
 void ViewDirection(View view, Eigen::Vector3f* from, Eigen::Vector3f* up) {
   *up = Eigen::Vector3f::UnitZ();
   switch (view) {
-    case View::kSide: *from = -Eigen::Vector3f::UnitY(); break;
-    case View::kFront: *from = Eigen::Vector3f::UnitX(); break;
+    case View::kSide:
+      *from = -Eigen::Vector3f::UnitY();
+      break;
+    case View::kFront:
+      *from = Eigen::Vector3f::UnitX();
+      break;
     case View::kTop:
       *from = Eigen::Vector3f::UnitZ();
       *up = Eigen::Vector3f::UnitX();
       break;
-    case View::kIso: *from = Eigen::Vector3f(1, -1, 1).normalized(); break;
+    case View::kIso:
+      *from = Eigen::Vector3f(1, -1, 1).normalized();
+      break;
   }
 }
 
@@ -320,8 +356,9 @@ Camera FitCamera(View view, const Eigen::AlignedBox3f& bounds, float aspect, flo
   Camera c;
   Eigen::Vector3f from, up;
   ViewDirection(view, &from, &up);
-  const Eigen::AlignedBox3f box = bounds.isEmpty() ? Eigen::AlignedBox3f(Eigen::Vector3f(-1, -1, -1), Eigen::Vector3f(1, 1, 1))
-                                                    : bounds;
+  const Eigen::AlignedBox3f box =
+      bounds.isEmpty() ? Eigen::AlignedBox3f(Eigen::Vector3f(-1, -1, -1), Eigen::Vector3f(1, 1, 1))
+                       : bounds;
   const Eigen::Vector3f centre = box.center();
   const Eigen::Vector3f right = (-from).cross(up).normalized(), cam_up = right.cross(-from);
   const float ty = std::tan(0.5f * c.fov_y_degrees * kPi / 180.0f) * (1.0f - 2.0f * margin);
@@ -331,7 +368,8 @@ Camera FitCamera(View view, const Eigen::AlignedBox3f& bounds, float aspect, flo
     const Eigen::Vector3f w = box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(k)) - centre;
     radius = std::max(radius, w.norm());
     // The eye at centre + distance * from sees w at depth distance - w.from.
-    distance = std::max({distance, w.dot(from) + std::abs(w.dot(right)) / tx, w.dot(from) + std::abs(w.dot(cam_up)) / ty});
+    distance = std::max({distance, w.dot(from) + std::abs(w.dot(right)) / tx,
+                         w.dot(from) + std::abs(w.dot(cam_up)) / ty});
   }
   distance = std::max(distance, 1e-3f + radius);
   c.target = centre;

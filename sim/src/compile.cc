@@ -1,6 +1,7 @@
 #include "manikin/sim/compile.h"
 
-// Compiling a deck into a Model: the order of the passes, the orientation elements and the entry points.
+// Compiling a deck into a Model: the order of the passes, the orientation elements and the entry
+// points.
 
 #include "compile_context.h"
 
@@ -12,7 +13,8 @@ std::optional<Model> Compiler::Run() {
   const int errors_before = diag_.error_count();
   // Joints with prescribed motion (a FREE one is built from scalar translations then).
   for (ElementIndex e = 0; e < static_cast<ElementIndex>(ix_.elements().size()); ++e) {
-    if (ix_.at(e).node->name.rfind("MOTION.JOINT_", 0) == 0) prescribed_joints_.insert(Ref(ix_, e, "JOINT", kRefJoint));
+    if (ix_.at(e).node->name.rfind("MOTION.JOINT_", 0) == 0)
+      prescribed_joints_.insert(Ref(ix_, e, "JOINT", kRefJoint));
   }
   CollectJoints();
   BuildTree();
@@ -46,9 +48,11 @@ Eigen::Matrix3d CompileOrientation(const DeckIndex& ix, ElementIndex o) {
   if (o == kNoElement) return Eigen::Matrix3d::Identity();
   const Node& n = *ix.at(o).node;
   if (n.name == "ORIENTATION.SUCCESSIVE_ROT") {
-    const std::array<Axis, 3> axes = {AxisOf(Choice(ix, o, "AXIS_1"), 0), AxisOf(Choice(ix, o, "AXIS_2"), 1),
+    const std::array<Axis, 3> axes = {AxisOf(Choice(ix, o, "AXIS_1"), 0),
+                                      AxisOf(Choice(ix, o, "AXIS_2"), 1),
                                       AxisOf(Choice(ix, o, "AXIS_3"), 2)};
-    return SuccessiveRotation(axes, {Number(ix, o, "R1", 0), Number(ix, o, "R2", 0), Number(ix, o, "R3", 0)});
+    return SuccessiveRotation(
+        axes, {Number(ix, o, "R1", 0), Number(ix, o, "R2", 0), Number(ix, o, "R3", 0)});
   }
   if (n.name == "ORIENTATION.MATRIX") {
     const auto m = Numbers(ix, o, "MATRIX", 9);
@@ -75,7 +79,8 @@ std::optional<Model> CompileDeck(const DeckIndex& index, Diagnostics& diag) {
   return compile_detail::Compiler(index, diag).Run();
 }
 
-std::optional<Model> CompileDeckFile(const std::string& path, const ReadOptions& options, Diagnostics& diag) {
+std::optional<Model> CompileDeckFile(const std::string& path, const ReadOptions& options,
+                                     Diagnostics& diag) {
   const Deck deck = ReadDeck(path, options, diag);
   CheckDeck(deck, diag);
   std::optional<Model> model;

@@ -7,7 +7,8 @@ namespace manikin::sim::compile_detail {
 void Compiler::Surfaces() {
   for (ElementIndex e = 0; e < static_cast<ElementIndex>(ix_.elements().size()); ++e) {
     const Node& n = *ix_.at(e).node;
-    if (n.name != "SURFACE.ELLIPSOID" && n.name != "SURFACE.PLANE" && n.name != "SURFACE.CYLINDER") continue;
+    if (n.name != "SURFACE.ELLIPSOID" && n.name != "SURFACE.PLANE" && n.name != "SURFACE.CYLINDER")
+      continue;
     Surface sf;
     sf.name = std::string(Trim(n.Value("NAME")));
     sf.path = ix_.Path(e);
@@ -93,7 +94,7 @@ std::optional<LoadCharacteristic> Compiler::SurfaceCharacteristic(ElementIndex u
 }
 
 std::optional<LoadCharacteristic> Compiler::Series(ElementIndex user, const LoadCharacteristic& a,
-                                         const LoadCharacteristic& b) {
+                                                   const LoadCharacteristic& b) {
   if (!a.load_function || !b.load_function) return std::nullopt;
   auto inverse = [](const PiecewiseLinear& f, double F) {
     double lo = 0.0, hi = 1e-3;
@@ -115,14 +116,16 @@ std::optional<LoadCharacteristic> Compiler::Series(ElementIndex user, const Load
   forces.erase(std::unique(forces.begin(), forces.end()), forces.end());
   std::vector<double> d, F;
   for (double force : forces) {
-    const double x = force == 0.0 ? 0.0 : inverse(*a.load_function, force) + inverse(*b.load_function, force);
+    const double x =
+        force == 0.0 ? 0.0 : inverse(*a.load_function, force) + inverse(*b.load_function, force);
     if (!d.empty() && !(x > d.back())) continue;
     d.push_back(x);
     F.push_back(force);
   }
   if (d.size() < 2) {
-    diag_.Error(ix_.Loc(user), ix_.Describe(user) + ": CONTACT_TYPE=\"COMBINED\" needs load functions that "
-                                                    "increase with penetration on both sides");
+    diag_.Error(ix_.Loc(user), ix_.Describe(user) +
+                                   ": CONTACT_TYPE=\"COMBINED\" needs load functions that "
+                                   "increase with penetration on both sides");
     return std::nullopt;
   }
   LoadCharacteristic c = a;  // hysteresis and damping of the master side
@@ -135,7 +138,8 @@ void Compiler::Contacts() {
     const Node& n = *ix_.at(e).node;
     if (n.name != "CONTACT.MB_MB" && n.name != "CONTACT.MB_FE") continue;
     if (n.name == "CONTACT.MB_FE") {
-      diag_.Warning(ix_.Loc(e), ix_.Describe(e) + ": contacts with FE surfaces are not simulated yet");
+      diag_.Warning(ix_.Loc(e),
+                    ix_.Describe(e) + ": contacts with FE surfaces are not simulated yet");
       continue;
     }
     Contact ct;
@@ -144,13 +148,16 @@ void Compiler::Contacts() {
     ct.loc = ix_.Loc(e);
     ct.friction_coefficient = Number(ix_, e, "FRIC_COEF", 0.0);
     ct.damping_coefficient = Number(ix_, e, "DAMP_COEF", 0.0);
-    if (const ElementIndex f = Ref(ix_, e, "FRIC_FUNC", kRefFunction); f != kNoElement) ct.friction_function = UsedFunction(e, f);
+    if (const ElementIndex f = Ref(ix_, e, "FRIC_FUNC", kRefFunction); f != kNoElement)
+      ct.friction_function = UsedFunction(e, f);
     if (const ElementIndex f = Ref(ix_, e, "DAMP_AMP_FUNC", kRefFunction); f != kNoElement)
       ct.damping_amplification = UsedFunction(e, f);
     ct.correct_initial = Choice(ix_, e, "INITIAL_TYPE") == "CORRECT";
     const std::string bw = Choice(ix_, e, "BOUNDARY_WIDTH");
-    if (bw == "INF") ct.boundary_width = kInfiniteBoundaryWidth;
-    else if (!bw.empty()) ct.boundary_width = Number(ix_, e, "BOUNDARY_WIDTH", 0.0);
+    if (bw == "INF")
+      ct.boundary_width = kInfiniteBoundaryWidth;
+    else if (!bw.empty())
+      ct.boundary_width = Number(ix_, e, "BOUNDARY_WIDTH", 0.0);
     const ElementIndex fc = ix_.FindChild(e, "CONTACT_FORCE.CHAR");
     const std::string type = fc == kNoElement ? "MASTER" : Choice(ix_, fc, "CONTACT_TYPE");
     if (fc != kNoElement && !ct.friction_function) {
@@ -191,10 +198,14 @@ void Compiler::Contacts() {
         p.surface_a = me ? m : sl;
         p.surface_b = me ? sl : m;
         std::optional<LoadCharacteristic> ch;
-        if (type == "MASTER") ch = surface_char(m);
-        else if (type == "SLAVE") ch = surface_char(sl);
-        else if (type == "USER_MID_POINT") ch = user;
-        else if (surface_char(m) && surface_char(sl)) ch = Series(e, *surface_char(m), *surface_char(sl));
+        if (type == "MASTER")
+          ch = surface_char(m);
+        else if (type == "SLAVE")
+          ch = surface_char(sl);
+        else if (type == "USER_MID_POINT")
+          ch = user;
+        else if (surface_char(m) && surface_char(sl))
+          ch = Series(e, *surface_char(m), *surface_char(sl));
         if (!ch) continue;
         p.characteristic = std::move(*ch);
         p.hysteresis = model_.nhysteresis++;
@@ -202,9 +213,10 @@ void Compiler::Contacts() {
       }
     }
     if (skipped) {
-      diag_.Warning(ix_.Loc(e), ix_.Describe(e) + ": " + std::to_string(skipped) +
-                                    " pairs without an ellipsoid (plane or cylinder against plane or cylinder) "
-                                    "are not evaluated");
+      diag_.Warning(ix_.Loc(e),
+                    ix_.Describe(e) + ": " + std::to_string(skipped) +
+                        " pairs without an ellipsoid (plane or cylinder against plane or cylinder) "
+                        "are not evaluated");
     }
     ct.npairs = static_cast<int>(model_.contact_pairs.size()) - ct.first_pair;
     contact_index_[e] = static_cast<int>(model_.contacts.size());

@@ -9,29 +9,29 @@
 #include <cmath>
 #include <deque>
 #include <map>
-#include <set>
-#include <tuple>
 #include <optional>
+#include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
-#include "manikin/sim/compile.h"
 #include "manikin/core/check.h"
 #include "manikin/core/geometry.h"
 #include "manikin/core/output_file.h"
 #include "manikin/core/rotation.h"
 #include "manikin/core/text.h"
+#include "manikin/sim/compile.h"
 #include "manikin/sim/criteria.h"
+#include "manikin/sim/dynamics.h"
 #include "manikin/sim/filter.h"
 #include "manikin/sim/injury.h"
-#include "manikin/sim/dynamics.h"
 #include "manikin/sim/joint_coordinates.h"
 
 namespace manikin::sim::compile_detail {
 
 // Reads numbers quietly: the checker has reported malformed values already.
-inline std::optional<std::vector<double>> Numbers(const DeckIndex& ix, ElementIndex e, std::string_view attr,
-                                           size_t count) {
+inline std::optional<std::vector<double>> Numbers(const DeckIndex& ix, ElementIndex e,
+                                                  std::string_view attr, size_t count) {
   const Attribute* a = ix.at(e).node->FindAttribute(attr);
   if (!a) return std::nullopt;
   const EvalResult r = ix.EvaluateList(e, a->value);
@@ -93,8 +93,10 @@ inline std::vector<Primitive> Primitives(std::string_view type) {
   if (type == "JOINT.CYLI") return {Primitive::kPrismaticX, Primitive::kRevoluteX};
   if (type == "JOINT.BRAC") return {Primitive::kFixed};
   if (type == "JOINT.FREE_ROT_DISP")
-    return {Primitive::kSpherical, Primitive::kPrismaticX, Primitive::kPrismaticY, Primitive::kPrismaticZ};
-  if (type == "JOINT.UNIV_TRAN") return {Primitive::kRevoluteX, Primitive::kRevoluteY, Primitive::kPrismaticX};
+    return {Primitive::kSpherical, Primitive::kPrismaticX, Primitive::kPrismaticY,
+            Primitive::kPrismaticZ};
+  if (type == "JOINT.UNIV_TRAN")
+    return {Primitive::kRevoluteX, Primitive::kRevoluteY, Primitive::kPrismaticX};
   return {};
 }
 
@@ -152,7 +154,8 @@ class Compiler {
   // A deck frame (body element + pose in the body) as a frame on the body's link.
   std::optional<AttachedFrame> Attach(ElementIndex user, const Frame& f);
 
-  std::optional<AttachedFrame> AttachedCrdsys(ElementIndex owner, std::string_view mb, std::string_view ref);
+  std::optional<AttachedFrame> AttachedCrdsys(ElementIndex owner, std::string_view mb,
+                                              std::string_view ref);
 
   // A POINT_OBJECT_n.MB / .REF child of `owner` as a point (frame origin).
   std::optional<AttachedFrame> AttachedPoint(ElementIndex owner, int n);
@@ -227,7 +230,9 @@ class Compiler {
   // the channel to the integration step, said once per filter class.
   void SetFilter(ElementIndex o, Channel& c);
 
-  double OutputStep() const { return model_.output_step > 0 ? model_.output_step : model_.time_step; }
+  double OutputStep() const {
+    return model_.output_step > 0 ? model_.output_step : model_.time_step;
+  }
 
   // Whether class `cfc` can be designed at sample interval dt (J211's design frequency below
   // the Nyquist frequency).
@@ -256,9 +261,10 @@ class Compiler {
   std::map<ElementIndex, SwitchIndex> switch_index_;
   std::set<ElementIndex> warned_unload_;
   std::set<ElementIndex> prescribed_joints_;
-  std::map<std::tuple<ElementIndex, bool, int>, std::vector<Channel>> injury_inputs_;  // (output, distance, child)
-  bool extended_all_ = false;        // CONTROL_OUTPUT EXTENDED_SAMPLING="ON"
-  std::set<int> warned_extended_;    // filter classes moved to the integration step (said once)
+  std::map<std::tuple<ElementIndex, bool, int>, std::vector<Channel>>
+      injury_inputs_;              // (output, distance, child)
+  bool extended_all_ = false;      // CONTROL_OUTPUT EXTENDED_SAMPLING="ON"
+  std::set<int> warned_extended_;  // filter classes moved to the integration step (said once)
   std::map<ElementIndex, int> surface_index_;
   std::vector<ElementIndex> surface_element_;
   std::map<ElementIndex, int> contact_index_;

@@ -87,11 +87,20 @@ void Compiler::Motions() {
       switch (model_.link_primitive[l]) {
         case Primitive::kRevoluteX:
         case Primitive::kRevoluteY:
-        case Primitive::kRevoluteZ: link_of["R" + std::to_string(++rot)] = l; break;
-        case Primitive::kPrismaticX: link_of["D1"] = l; break;
-        case Primitive::kPrismaticY: link_of["D2"] = l; break;
-        case Primitive::kPrismaticZ: link_of["D3"] = l; break;
-        default: break;
+        case Primitive::kRevoluteZ:
+          link_of["R" + std::to_string(++rot)] = l;
+          break;
+        case Primitive::kPrismaticX:
+          link_of["D1"] = l;
+          break;
+        case Primitive::kPrismaticY:
+          link_of["D2"] = l;
+          break;
+        case Primitive::kPrismaticZ:
+          link_of["D3"] = l;
+          break;
+        default:
+          break;
       }
     }
     for (const char* dof : {"D1", "D2", "D3", "R1", "R2", "R3"}) {
@@ -101,16 +110,20 @@ void Compiler::Motions() {
       const SourceLoc loc = ix_.Loc(e, *n.FindAttribute(attr));
       const auto it = link_of.find(dof);
       if (it == link_of.end()) {
-        diag_.Error(loc, attr + ": " + model_.joint_type[j] + " '" + model_.joint_name[j] + "' has no scalar " + dof +
-                             " to prescribe (rotations of spherical and free joints cannot be prescribed; use "
-                             "revolute or universal joints)");
+        diag_.Error(
+            loc,
+            attr + ": " + model_.joint_type[j] + " '" + model_.joint_name[j] + "' has no scalar " +
+                dof +
+                " to prescribe (rotations of spherical and free joints cannot be prescribed; use "
+                "revolute or universal joints)");
         continue;
       }
       std::optional<PiecewiseLinear> fn = UsedFunction(e, f);
       if (!fn) continue;
       const LinkIndex l = it->second;
       if (model_.link_prescribed[l] >= 0) {
-        diag_.Error(loc, attr + ": " + std::string(dof) + " of '" + model_.joint_name[j] + "' is already prescribed");
+        diag_.Error(loc, attr + ": " + std::string(dof) + " of '" + model_.joint_name[j] +
+                             "' is already prescribed");
         continue;
       }
       model_.link_prescribed[l] = static_cast<int>(model_.prescribed.size());
@@ -148,7 +161,8 @@ std::optional<AttachedFrame> Compiler::Attach(ElementIndex user, const Frame& f)
   return a;
 }
 
-std::optional<AttachedFrame> Compiler::AttachedCrdsys(ElementIndex owner, std::string_view mb, std::string_view ref) {
+std::optional<AttachedFrame> Compiler::AttachedCrdsys(ElementIndex owner, std::string_view mb,
+                                                      std::string_view ref) {
   const auto f = FrameOf(owner, mb, ref);
   if (!f) return std::nullopt;
   return Attach(owner, *f);
@@ -199,16 +213,18 @@ std::optional<LoadCharacteristic> Compiler::Characteristic(ElementIndex user, El
   ch.damping_velocity_function = function("DAMP_VEL_FUNC");
   ch.damping_amplification_function = function("DAMP_AMP_FUNC");
   const std::string hys = Choice(ix_, c, "HYS_MODEL");
-  ch.hysteresis_model = hys == "1" ? HysteresisModel::kModel1 : hys == "2" ? HysteresisModel::kModel2
-                                                                            : HysteresisModel::kNone;
+  ch.hysteresis_model = hys == "1"   ? HysteresisModel::kModel1
+                        : hys == "2" ? HysteresisModel::kModel2
+                                     : HysteresisModel::kNone;
   ch.hysteresis_slope = Number(ix_, c, "HYS_SLOPE", 0.0);
   ch.elastic_limit = Number(ix_, c, "ELAS_LIMIT", 0.0);
   ch.damping_coefficient = Number(ix_, c, "DAMP_COEF", 0.0);
   if (n.Has("UNLOAD_FUNC") && ch.hysteresis_model == HysteresisModel::kNone &&
       warned_unload_.insert(c).second) {
     diag_.Warning(ix_.Loc(c, *n.FindAttribute("UNLOAD_FUNC")),
-                  ix_.Describe(c) + ": UNLOAD_FUNC is not used with HYS_MODEL=\"NONE\" (set HYS_MODEL "
-                                    "1 or 2 to unload along it)");
+                  ix_.Describe(c) +
+                      ": UNLOAD_FUNC is not used with HYS_MODEL=\"NONE\" (set HYS_MODEL "
+                      "1 or 2 to unload along it)");
   }
   try {
     ValidateCharacteristic(ch);
@@ -219,8 +235,8 @@ std::optional<LoadCharacteristic> Compiler::Characteristic(ElementIndex user, El
   return ch;
 }
 
-void Compiler::AddComponent(Restraint& r, ElementIndex user, ElementIndex ch_element, int dof, int load,
-                            double friction, double extra_damping) {
+void Compiler::AddComponent(Restraint& r, ElementIndex user, ElementIndex ch_element, int dof,
+                            int load, double friction, double extra_damping) {
   std::optional<LoadCharacteristic> ch = Characteristic(user, ch_element);
   if (!ch) return;
   ch->friction_load = friction;
@@ -240,8 +256,10 @@ void Compiler::Restraints() {
     r.loc = ix_.Loc(e);
     bool ok = true;
     auto need = [&](std::optional<AttachedFrame> f, AttachedFrame& into) {
-      if (f) into = *f;
-      else ok = false;
+      if (f)
+        into = *f;
+      else
+        ok = false;
     };
     auto joint = [&]() -> JointIndex {
       const auto it = joint_index_.find(Ref(ix_, e, "JOINT", kRefJoint));
@@ -261,7 +279,8 @@ void Compiler::Restraints() {
         const ElementIndex c = Ref(ix_, e, q + "_CHAR", kRefCharLoad | kRefCharContact);
         if (c != kNoElement) AddComponent(r, e, c, k, k, Number(ix_, e, q + "_FRIC_TORQUE", 0.0));
       }
-      if (const auto ramp = Numbers(ix_, e, "RAMP", 2)) r.ramp_start = (*ramp)[0], r.ramp_end = (*ramp)[1];
+      if (const auto ramp = Numbers(ix_, e, "RAMP", 2))
+        r.ramp_start = (*ramp)[0], r.ramp_end = (*ramp)[1];
     } else if (n.name == "RESTRAINT.JOINT") {
       r.kind = RestraintKind::kJoint;
       r.joint = joint();
@@ -273,12 +292,14 @@ void Compiler::Restraints() {
         if (c == kNoElement) continue;
         if (k >= ndof) {
           diag_.Error(ix_.Loc(e, *n.FindAttribute(q + "_CHAR")),
-                      q + "_CHAR: " + model_.joint_type[r.joint] + " '" + model_.joint_name[r.joint] +
-                          "' has " + std::to_string(ndof) + " degrees of freedom");
+                      q + "_CHAR: " + model_.joint_type[r.joint] + " '" +
+                          model_.joint_name[r.joint] + "' has " + std::to_string(ndof) +
+                          " degrees of freedom");
           ok = false;
           continue;
         }
-        AddComponent(r, e, c, static_cast<int>(k), static_cast<int>(k), Number(ix_, e, q + "_FRIC_LOAD", 0.0));
+        AddComponent(r, e, c, static_cast<int>(k), static_cast<int>(k),
+                     Number(ix_, e, q + "_FRIC_LOAD", 0.0));
       }
     } else if (n.name == "RESTRAINT.SIX_DOF") {
       r.kind = RestraintKind::kSixDof;
@@ -307,7 +328,8 @@ void Compiler::Restraints() {
       r.kind = RestraintKind::kFlexTors;
       need(AttachedCrdsys(e, "CRDSYS_OBJECT_1.MB", ""), r.frame1);
       need(AttachedCrdsys(e, "CRDSYS_OBJECT_2.MB", ""), r.frame2);
-      const double damp = Number(ix_, e, "DAMP_COEF", 0.0), fric = Number(ix_, e, "FRIC_TORQUE", 0.0);
+      const double damp = Number(ix_, e, "DAMP_COEF", 0.0),
+                   fric = Number(ix_, e, "FRIC_TORQUE", 0.0);
       if (const ElementIndex c = Ref(ix_, e, "BENDING_CHAR", kRefCharLoad); c != kNoElement)
         AddComponent(r, e, c, 0, 0, fric, damp);
       if (const ElementIndex c = Ref(ix_, e, "TORSION_CHAR", kRefCharLoad); c != kNoElement)
@@ -320,15 +342,18 @@ void Compiler::Restraints() {
       need(AttachedPoint(e, 2), r.frame2);
       AddComponent(r, e, Ref(ix_, e, "CHAR", kRefCharLoad), 0, 0);
       if (ok) {
-        r.undeformed_length = n.Has("UND_LENGTH") ? Number(ix_, e, "UND_LENGTH", 0.0)
-                                                  : (InitialPose(r.frame2).second - InitialPose(r.frame1).second).norm();
+        r.undeformed_length =
+            n.Has("UND_LENGTH")
+                ? Number(ix_, e, "UND_LENGTH", 0.0)
+                : (InitialPose(r.frame2).second - InitialPose(r.frame1).second).norm();
       }
     } else {
       continue;
     }
     if (!ok) {
-      diag_.Error(r.loc, ix_.Describe(e) + " cannot be compiled: its coordinate systems or points do not "
-                                           "resolve (see manikin-check)");
+      diag_.Error(r.loc, ix_.Describe(e) +
+                             " cannot be compiled: its coordinate systems or points do not "
+                             "resolve (see manikin-check)");
       continue;
     }
     model_.restraints.push_back(std::move(r));

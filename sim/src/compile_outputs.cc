@@ -23,14 +23,18 @@ void Compiler::Outputs() {
     if (base.empty()) base = model_.run_name;
     const std::string format = Choice(ix_, th, "WRITE_FORMAT");
     if (!format.empty() && format != "CSV") {
-      diag_.Warning(ix_.Loc(th, *n.FindAttribute("WRITE_FORMAT")),
-                    "WRITE_FORMAT=\"" + std::string(format) + "\": time histories are written as CSV");
+      diag_.Warning(
+          ix_.Loc(th, *n.FindAttribute("WRITE_FORMAT")),
+          "WRITE_FORMAT=\"" + std::string(format) + "\": time histories are written as CSV");
     }
     static const std::pair<const char*, const char*> kLists[] = {
-        {"BODY_OUTPUT_LIST", "OUTPUT_BODY"},         {"BODY_REL_OUTPUT_LIST", "OUTPUT_BODY_REL"},
+        {"BODY_OUTPUT_LIST", "OUTPUT_BODY"},
+        {"BODY_REL_OUTPUT_LIST", "OUTPUT_BODY_REL"},
         {"JOINT_CONSTRAINT_OUTPUT_LIST", "OUTPUT_JOINT_CONSTRAINT"},
-        {"JOINT_DOF_OUTPUT_LIST", "OUTPUT_JOINT_DOF"}, {"RESTRAINT_OUTPUT_LIST", "OUTPUT_RESTRAINT"},
-        {"SENSOR_OUTPUT_LIST", "OUTPUT_SENSOR"},     {"SWITCH_OUTPUT_LIST", "OUTPUT_SWITCH"},
+        {"JOINT_DOF_OUTPUT_LIST", "OUTPUT_JOINT_DOF"},
+        {"RESTRAINT_OUTPUT_LIST", "OUTPUT_RESTRAINT"},
+        {"SENSOR_OUTPUT_LIST", "OUTPUT_SENSOR"},
+        {"SWITCH_OUTPUT_LIST", "OUTPUT_SWITCH"},
         {"CONTACT_OUTPUT_LIST", "OUTPUT_CONTACT"}};
     for (const auto& [list, tag] : kLists) {
       const Attribute* a = n.FindAttribute(list);
@@ -47,7 +51,8 @@ void Compiler::Outputs() {
         }
       }
       for (ElementIndex o : outputs) {
-        for (auto& [family, channel] : OutputChannels(o)) file(base, family).channels.push_back(std::move(channel));
+        for (auto& [family, channel] : OutputChannels(o))
+          file(base, family).channels.push_back(std::move(channel));
       }
     }
   }
@@ -65,11 +70,16 @@ void Compiler::Outputs() {
 
 void Compiler::Injuries() {
   static const std::map<std::string_view, InjuryKind> kKinds = {
-      {"INJURY.HIC", InjuryKind::kHic},   {"INJURY.CONTIGUOUS_3MS", InjuryKind::kContiguous3ms},
-      {"INJURY.CUMULATIVE_3MS", InjuryKind::kCumulative3ms}, {"INJURY.VC", InjuryKind::kVc},
-      {"INJURY.LOAD_CELL", InjuryKind::kLoadCell}, {"INJURY.NIJ", InjuryKind::kNij},
-      {"INJURY.NKM", InjuryKind::kNkm},   {"INJURY.NIC", InjuryKind::kNic},
-      {"INJURY.FNIC", InjuryKind::kFnic}, {"INJURY.CTI", InjuryKind::kCti},
+      {"INJURY.HIC", InjuryKind::kHic},
+      {"INJURY.CONTIGUOUS_3MS", InjuryKind::kContiguous3ms},
+      {"INJURY.CUMULATIVE_3MS", InjuryKind::kCumulative3ms},
+      {"INJURY.VC", InjuryKind::kVc},
+      {"INJURY.LOAD_CELL", InjuryKind::kLoadCell},
+      {"INJURY.NIJ", InjuryKind::kNij},
+      {"INJURY.NKM", InjuryKind::kNkm},
+      {"INJURY.NIC", InjuryKind::kNic},
+      {"INJURY.FNIC", InjuryKind::kFnic},
+      {"INJURY.CTI", InjuryKind::kCti},
       {"INJURY.FFC", InjuryKind::kFfc}};
   for (ElementIndex e = 0; e < static_cast<ElementIndex>(ix_.elements().size()); ++e) {
     const Node& n = *ix_.at(e).node;
@@ -83,7 +93,9 @@ void Compiler::Injuries() {
     bool ok = true;
     // Load-cell inputs read the side SELECT_OBJECT names (CHILD for LOAD_CELL, else PARENT).
     const std::string side = Choice(ix_, e, "SELECT_OBJECT");
-    const int child = side.empty() ? (inj.kind == InjuryKind::kLoadCell ? 1 : 0) : side == "CHILD" ? 1 : 0;
+    const int child = side.empty()      ? (inj.kind == InjuryKind::kLoadCell ? 1 : 0)
+                      : side == "CHILD" ? 1
+                                        : 0;
     // One input: the channels of the output `attr` names, checked for its signal type;
     // criteria reading the same output (and side) share its channels.
     auto input = [&](std::string_view attr, std::string_view want_signal, bool distance) {
@@ -94,9 +106,9 @@ void Compiler::Injuries() {
       }
       if (!want_signal.empty() && Choice(ix_, o, "SIGNAL_TYPE") != want_signal) {
         diag_.Error(ix_.Loc(e, *n.FindAttribute(attr)),
-                    inj.element + " " + inj.name + ": " + std::string(attr) + " names " + ix_.Describe(o) +
-                        " whose SIGNAL_TYPE is \"" + Choice(ix_, o, "SIGNAL_TYPE") + "\"; it needs " +
-                        std::string(want_signal));
+                    inj.element + " " + inj.name + ": " + std::string(attr) + " names " +
+                        ix_.Describe(o) + " whose SIGNAL_TYPE is \"" +
+                        Choice(ix_, o, "SIGNAL_TYPE") + "\"; it needs " + std::string(want_signal));
         ok = false;
         return;
       }
@@ -129,7 +141,9 @@ void Compiler::Injuries() {
           inj.window = Number(ix_, e, "TIME_WINDOW", 0.036);
           break;
         case InjuryKind::kContiguous3ms:
-        case InjuryKind::kCumulative3ms: input("OUTPUT_ACC", "LIN_ACC", false); break;
+        case InjuryKind::kCumulative3ms:
+          input("OUTPUT_ACC", "LIN_ACC", false);
+          break;
         case InjuryKind::kVc:
           input("OUTPUT_DISP", "", true);
           inj.chest_depth = Number(ix_, e, "CHEST_DEPTH", 0.0);
@@ -148,7 +162,8 @@ void Compiler::Injuries() {
           input("OUTPUT_TORQUE", "TORQUE", false);
           inj.option = Choice(ix_, e, inj.kind == InjuryKind::kFnic ? "COMPONENT" : "LOAD_CASE");
           inj.condyle_offset = Number(ix_, e, "CONDYLE_OFFSET", 0.0);
-          inj.table_key = Choice(ix_, e, inj.kind == InjuryKind::kFnic ? "LIMIT_CURVE" : "INTERCEPTS");
+          inj.table_key =
+              Choice(ix_, e, inj.kind == InjuryKind::kFnic ? "LIMIT_CURVE" : "INTERCEPTS");
           break;
         case InjuryKind::kFfc:
           input("OUTPUT_FORCE", "FORCE", false);
@@ -169,7 +184,9 @@ void Compiler::Injuries() {
       ResolveTableKey(inj);
     } catch (const std::invalid_argument& x) {
       // An intercept table or limit curve that does not exist.
-      const char* attr = inj.kind == InjuryKind::kFnic || inj.kind == InjuryKind::kFfc ? "LIMIT_CURVE" : "INTERCEPTS";
+      const char* attr = inj.kind == InjuryKind::kFnic || inj.kind == InjuryKind::kFfc
+                             ? "LIMIT_CURVE"
+                             : "INTERCEPTS";
       const Attribute* a = n.FindAttribute(attr);
       diag_.Error(a ? ix_.Loc(e, *a) : ix_.Loc(e), inj.element + " " + inj.name + ": " + x.what());
       ok = false;
@@ -187,7 +204,10 @@ std::vector<Channel> Compiler::DistanceChannel(ElementIndex o) {
   sn.frame1 = *a, sn.frame2 = *b;
   sn.component = 3;
   model_.probes.push_back(sn);
-  Channel c{ChannelSource::kProbe, static_cast<int>(model_.probes.size()) - 1, 3, 0,
+  Channel c{ChannelSource::kProbe,
+            static_cast<int>(model_.probes.size()) - 1,
+            3,
+            0,
             {std::string(Trim(ix_.at(o).node->Value("NAME"))), "distance", "m", "NONE"}};
   SetFilter(o, c);
   return {c};
@@ -200,7 +220,8 @@ std::vector<std::pair<std::string, Channel>> Compiler::OutputChannels(ElementInd
   for (size_t i = 0; i < out.size(); ++i) {
     Channel& c = out[i].second;
     SetFilter(o, c);
-    c.resultant_of_previous = c.column.component == "R" && i >= 3 && out[i - 3].second.column.signal == c.column.signal &&
+    c.resultant_of_previous = c.column.component == "R" && i >= 3 &&
+                              out[i - 3].second.column.signal == c.column.signal &&
                               out[i - 3].second.column.component == "X";
   }
   return out;
@@ -220,8 +241,10 @@ void Compiler::SetFilter(ElementIndex o, Channel& c) {
     if (warned_extended_.insert(c.cfc).second) {
       diag_.Warning(ix_.Loc(o, *ix_.at(o).node->FindAttribute("FILTER")),
                     "FILTER=\"" + filter + "\" cannot be applied at the output time step " +
-                        FormatRoundTrip(OutputStep()) + " s (its design frequency is above the Nyquist "
-                        "frequency); outputs with this filter are sampled and filtered at the integration step "
+                        FormatRoundTrip(OutputStep()) +
+                        " s (its design frequency is above the Nyquist "
+                        "frequency); outputs with this filter are sampled and filtered at the "
+                        "integration step "
                         "(as with EXTENDED_SAMPLING) and written at the output step");
     }
   }
@@ -246,8 +269,15 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
     for (int k = vector ? 0 : 3; k < 4; ++k) {
       sn.component = k;
       model_.probes.push_back(sn);
-      add(family, {ChannelSource::kProbe, static_cast<int>(model_.probes.size()) - 1, k, 0,
-                   {name, vector ? kComp[k] : "", unit, "NONE"}, 0, false, false, ix_.Path(o)});
+      add(family, {ChannelSource::kProbe,
+                   static_cast<int>(model_.probes.size()) - 1,
+                   k,
+                   0,
+                   {name, vector ? kComp[k] : "", unit, "NONE"},
+                   0,
+                   false,
+                   false,
+                   ix_.Path(o)});
     }
     (void)index;
   };
@@ -263,22 +293,29 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
     if (sn.axes == 2) {
       const auto f2 = AttachedCrdsys(o, "CRDSYS_OBJECT_2.MB", "CRDSYS_OBJECT_2.REF");
       if (!f2) {
-        diag_.Error(ix_.Loc(o), ix_.Describe(o) + ": CRDSYS=\"OBJECT_2\" needs a CRDSYS_OBJECT_2 child");
+        diag_.Error(ix_.Loc(o),
+                    ix_.Describe(o) + ": CRDSYS=\"OBJECT_2\" needs a CRDSYS_OBJECT_2 child");
         return;
       }
       sn.frame2 = *f2;
     }
-    static const std::map<std::string_view, std::tuple<BodySignal, const char*, const char*>> kSignals = {
-        {"LIN_POS", {BodySignal::kLinPos, "lps", "m"}},   {"LIN_DISP", {BodySignal::kLinDisp, "lds", "m"}},
-        {"LIN_VEL", {BodySignal::kLinVel, "lvl", "m/s"}}, {"LIN_ACC", {BodySignal::kLinAcc, "lac", "m/s^2"}},
-        {"ANG_POS", {BodySignal::kAngPos, "aps", "rad"}}, {"ANG_VEL", {BodySignal::kAngVel, "avl", "rad/s"}},
-        {"ANG_ACC", {BodySignal::kAngAcc, "aac", "rad/s^2"}}};
+    static const std::map<std::string_view, std::tuple<BodySignal, const char*, const char*>>
+        kSignals = {{"LIN_POS", {BodySignal::kLinPos, "lps", "m"}},
+                    {"LIN_DISP", {BodySignal::kLinDisp, "lds", "m"}},
+                    {"LIN_VEL", {BodySignal::kLinVel, "lvl", "m/s"}},
+                    {"LIN_ACC", {BodySignal::kLinAcc, "lac", "m/s^2"}},
+                    {"ANG_POS", {BodySignal::kAngPos, "aps", "rad"}},
+                    {"ANG_VEL", {BodySignal::kAngVel, "avl", "rad/s"}},
+                    {"ANG_ACC", {BodySignal::kAngAcc, "aac", "rad/s^2"}}};
     const auto it = kSignals.find(Choice(ix_, o, "SIGNAL_TYPE"));
     if (it == kSignals.end()) return;
     sn.body_signal = std::get<0>(it->second);
     if (Choice(ix_, o, "CORRECT_AX") == "ON") {
-      if (sn.body_signal == BodySignal::kLinAcc) sn.correct_fields = true;
-      else diag_.Warning(ix_.Loc(o, *n.FindAttribute("CORRECT_AX")), "CORRECT_AX=\"ON\" applies to LIN_ACC only; ignored");
+      if (sn.body_signal == BodySignal::kLinAcc)
+        sn.correct_fields = true;
+      else
+        diag_.Warning(ix_.Loc(o, *n.FindAttribute("CORRECT_AX")),
+                      "CORRECT_AX=\"ON\" applies to LIN_ACC only; ignored");
     }
     probe(sn, std::get<1>(it->second), std::get<2>(it->second), true);
   } else if (n.name == "OUTPUT_BODY_REL") {
@@ -288,11 +325,17 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
     if (!a || !b) return;
     sn.frame1 = *a, sn.frame2 = *b;
     const std::string sig = Choice(ix_, o, "SIGNAL_TYPE");
-    if (sig == "DIST") sn.rel_signal = RelSignal::kDist, probe(sn, "rds", "m", false);
-    else if (sig == "DIST_VEL") sn.rel_signal = RelSignal::kDistVel, probe(sn, "dvl", "m/s", false);
-    else if (sig == "REL_POS") sn.rel_signal = RelSignal::kRelPos, probe(sn, "rds", "m", true);
-    else if (sig == "REL_VEL") sn.rel_signal = RelSignal::kRelVel, probe(sn, "dvl", "m/s", true);
-    else diag_.Warning(ix_.Loc(o), ix_.Describe(o) + ": SIGNAL_TYPE=\"" + std::string(sig) + "\" is not written");
+    if (sig == "DIST")
+      sn.rel_signal = RelSignal::kDist, probe(sn, "rds", "m", false);
+    else if (sig == "DIST_VEL")
+      sn.rel_signal = RelSignal::kDistVel, probe(sn, "dvl", "m/s", false);
+    else if (sig == "REL_POS")
+      sn.rel_signal = RelSignal::kRelPos, probe(sn, "rds", "m", true);
+    else if (sig == "REL_VEL")
+      sn.rel_signal = RelSignal::kRelVel, probe(sn, "dvl", "m/s", true);
+    else
+      diag_.Warning(ix_.Loc(o),
+                    ix_.Describe(o) + ": SIGNAL_TYPE=\"" + std::string(sig) + "\" is not written");
   } else if (n.name == "OUTPUT_JOINT_CONSTRAINT") {
     const auto it = joint_index_.find(Ref(ix_, o, "JOINT", kRefJoint));
     if (it == joint_index_.end()) return;
@@ -311,7 +354,8 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
     for (std::string_view item : SplitWhitespace(list)) {
       if (item == "ALL") {
         for (JointIndex j = 0; j < model_.njoint(); ++j) joints.push_back(j);
-      } else if (const auto it = joint_index_.find(ix_.Resolve(o, item, kRefJoint).element); it != joint_index_.end()) {
+      } else if (const auto it = joint_index_.find(ix_.Resolve(o, item, kRefJoint).element);
+                 it != joint_index_.end()) {
         joints.push_back(it->second);
       }
     }
@@ -319,9 +363,18 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
       const std::vector<std::string> dofs = JointDofNames(model_.joint_type[j]);
       for (size_t k = 0; k < dofs.size(); ++k) {
         const bool rot = dofs[k][0] == 'R';
-        const char* unit = sub == 0 ? (rot ? "rad" : "m") : sub == 1 ? (rot ? "rad/s" : "m/s") : (rot ? "rad/s^2" : "m/s^2");
-        add(family, {ChannelSource::kJointDof, j, static_cast<int>(k), sub,
-                     {LastName(model_.joint_path[j]), dofs[k], unit, "NONE"}, 0, false, false, model_.joint_path[j]});
+        const char* unit = sub == 0   ? (rot ? "rad" : "m")
+                           : sub == 1 ? (rot ? "rad/s" : "m/s")
+                                      : (rot ? "rad/s^2" : "m/s^2");
+        add(family, {ChannelSource::kJointDof,
+                     j,
+                     static_cast<int>(k),
+                     sub,
+                     {LastName(model_.joint_path[j]), dofs[k], unit, "NONE"},
+                     0,
+                     false,
+                     false,
+                     model_.joint_path[j]});
       }
     }
   } else if (n.name == "OUTPUT_RESTRAINT") {
@@ -334,11 +387,20 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
       for (size_t k = 0; k < r.components.size(); ++k) {
         const std::string dof = RestraintDofName(r, r.components[k].dof);
         const bool rot = dof[0] == 'R' || r.kind == RestraintKind::kFlexTors;
-        static const char* kParts[6] = {"deflection", "rate", "load", "elastic", "damping", "friction"};
+        static const char* kParts[6] = {"deflection", "rate",    "load",
+                                        "elastic",    "damping", "friction"};
         for (int part = 0; part < (extended ? 6 : 3); ++part) {
-          const char* unit = part == 0 ? (rot ? "rad" : "m") : part == 1 ? (rot ? "rad/s" : "m/s") : (rot ? "N*m" : "N");
-          add(rot ? "rtt" : "rtf", {ChannelSource::kRestraint, it->second, static_cast<int>(k), part,
-                                    {LastName(r.path), dof + " " + kParts[part], unit, "NONE"}, 0, false, false,
+          const char* unit = part == 0   ? (rot ? "rad" : "m")
+                             : part == 1 ? (rot ? "rad/s" : "m/s")
+                                         : (rot ? "N*m" : "N");
+          add(rot ? "rtt" : "rtf", {ChannelSource::kRestraint,
+                                    it->second,
+                                    static_cast<int>(k),
+                                    part,
+                                    {LastName(r.path), dof + " " + kParts[part], unit, "NONE"},
+                                    0,
+                                    false,
+                                    false,
                                     r.path});
         }
       }
@@ -346,16 +408,30 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
   } else if (n.name == "OUTPUT_SENSOR") {
     const auto it = sensor_index_.find(Ref(ix_, o, "SENSOR", kRefSensor));
     if (it == sensor_index_.end()) return;
-    add("sns", {ChannelSource::kSensor, it->second, 0, 0,
-                {name, model_.sensors[it->second].name, SensorUnit(model_.sensors[it->second]), "NONE"}, 0, false,
-                false, ix_.Path(o)});
+    add("sns",
+        {ChannelSource::kSensor,
+         it->second,
+         0,
+         0,
+         {name, model_.sensors[it->second].name, SensorUnit(model_.sensors[it->second]), "NONE"},
+         0,
+         false,
+         false,
+         ix_.Path(o)});
   } else if (n.name == "OUTPUT_SWITCH") {
     const std::string list = ix_.SubstituteText(o, n.Value("SWITCH_LIST"), nullptr);
     for (std::string_view item : SplitWhitespace(list)) {
       const auto it = switch_index_.find(ix_.Resolve(o, item, kRefSwitch).element);
       if (it == switch_index_.end()) continue;
-      add("swi", {ChannelSource::kSwitch, it->second, 0, 0, {name, model_.switches[it->second].name, "-", "NONE"},
-                  0, false, false, ix_.Path(o)});
+      add("swi", {ChannelSource::kSwitch,
+                  it->second,
+                  0,
+                  0,
+                  {name, model_.switches[it->second].name, "-", "NONE"},
+                  0,
+                  false,
+                  false,
+                  ix_.Path(o)});
     }
   } else if (n.name == "OUTPUT_CONTACT") {
     ContactProbe axes;
@@ -363,7 +439,9 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
       const ElementIndex body = Ref(ix_, o, "BODY", kRefBody);
       const auto it = body_index_.find(body);
       if (it == body_index_.end()) {
-        diag_.Error(ix_.Loc(o), ix_.Describe(o) + ": CRDSYS=\"BODY\" needs the BODY whose axes the forces are in");
+        diag_.Error(
+            ix_.Loc(o),
+            ix_.Describe(o) + ": CRDSYS=\"BODY\" needs the BODY whose axes the forces are in");
         return;
       }
       axes.axes_body = it->second;
@@ -374,8 +452,15 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
       const int index = static_cast<int>(model_.contact_probes.size());
       model_.contact_probes.push_back(axes);
       for (int part = 0; part < 5; ++part) {
-        add("cntfrc", {ChannelSource::kContact, index, 0, part, {signal, kParts[part], part == 4 ? "m" : "N", "NONE"},
-                       0, false, false, path});
+        add("cntfrc", {ChannelSource::kContact,
+                       index,
+                       0,
+                       part,
+                       {signal, kParts[part], part == 4 ? "m" : "N", "NONE"},
+                       0,
+                       false,
+                       false,
+                       path});
       }
     };
     if (sum) columns(name, ix_.Path(o));
@@ -404,27 +489,39 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
 std::string Compiler::RestraintDofName(const Restraint& r, int dof) const {
   static const char* kSix[6] = {"D1", "D2", "D3", "R1", "R2", "R3"};
   switch (r.kind) {
-    case RestraintKind::kCardan: return kSix[3 + dof];
-    case RestraintKind::kJoint: return JointDofNames(model_.joint_type[r.joint])[dof];
+    case RestraintKind::kCardan:
+      return kSix[3 + dof];
+    case RestraintKind::kJoint:
+      return JointDofNames(model_.joint_type[r.joint])[dof];
     case RestraintKind::kSixDof:
-    case RestraintKind::kPoint: return kSix[dof];
-    case RestraintKind::kFlexTors: return dof == 0 ? "bending" : "torsion";
-    case RestraintKind::kKelvin: return "elongation";
+    case RestraintKind::kPoint:
+      return kSix[dof];
+    case RestraintKind::kFlexTors:
+      return dof == 0 ? "bending" : "torsion";
+    case RestraintKind::kKelvin:
+      return "elongation";
   }
   return "";
 }
 
 const char* Compiler::SensorUnit(const Sensor& sn) {
   if (sn.kind == SensorKind::kJointConstraint) return sn.torque ? "N*m" : "N";
-  if (sn.kind == SensorKind::kBodyRel) return sn.rel_signal == RelSignal::kDist || sn.rel_signal == RelSignal::kRelPos ? "m" : "m/s";
+  if (sn.kind == SensorKind::kBodyRel)
+    return sn.rel_signal == RelSignal::kDist || sn.rel_signal == RelSignal::kRelPos ? "m" : "m/s";
   switch (sn.body_signal) {
     case BodySignal::kLinPos:
-    case BodySignal::kLinDisp: return "m";
-    case BodySignal::kLinVel: return "m/s";
-    case BodySignal::kLinAcc: return "m/s^2";
-    case BodySignal::kAngPos: return "rad";
-    case BodySignal::kAngVel: return "rad/s";
-    case BodySignal::kAngAcc: return "rad/s^2";
+    case BodySignal::kLinDisp:
+      return "m";
+    case BodySignal::kLinVel:
+      return "m/s";
+    case BodySignal::kLinAcc:
+      return "m/s^2";
+    case BodySignal::kAngPos:
+      return "rad";
+    case BodySignal::kAngVel:
+      return "rad/s";
+    case BodySignal::kAngAcc:
+      return "rad/s^2";
   }
   return "";
 }

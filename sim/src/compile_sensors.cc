@@ -27,8 +27,9 @@ void Compiler::Sensors() {
     } else if (n.name == "SENSOR.BODY") {
       sn.kind = SensorKind::kBody;
       static const std::map<std::string_view, BodySignal> kSignals = {
-          {"LIN_POS", BodySignal::kLinPos}, {"LIN_DISP", BodySignal::kLinDisp}, {"LIN_VEL", BodySignal::kLinVel},
-          {"LIN_ACC", BodySignal::kLinAcc}, {"ANG_POS", BodySignal::kAngPos}, {"ANG_VEL", BodySignal::kAngVel},
+          {"LIN_POS", BodySignal::kLinPos}, {"LIN_DISP", BodySignal::kLinDisp},
+          {"LIN_VEL", BodySignal::kLinVel}, {"LIN_ACC", BodySignal::kLinAcc},
+          {"ANG_POS", BodySignal::kAngPos}, {"ANG_VEL", BodySignal::kAngVel},
           {"ANG_ACC", BodySignal::kAngAcc}};
       const auto it = kSignals.find(Choice(ix_, e, "SIGNAL_TYPE"));
       if (it != kSignals.end()) sn.body_signal = it->second;
@@ -41,8 +42,10 @@ void Compiler::Sensors() {
     } else if (n.name == "SENSOR.BODY_REL") {
       sn.kind = SensorKind::kBodyRel;
       const std::string sig = Choice(ix_, e, "SIGNAL_TYPE");
-      sn.rel_signal = sig == "DIST_VEL" ? RelSignal::kDistVel : sig == "REL_POS" ? RelSignal::kRelPos
-                    : sig == "REL_VEL"  ? RelSignal::kRelVel  : RelSignal::kDist;
+      sn.rel_signal = sig == "DIST_VEL"  ? RelSignal::kDistVel
+                      : sig == "REL_POS" ? RelSignal::kRelPos
+                      : sig == "REL_VEL" ? RelSignal::kRelVel
+                                         : RelSignal::kDist;
       const auto a = AttachedPoint(e, 1), b = AttachedPoint(e, 2);
       ok = a && b;
       if (ok) sn.frame1 = *a, sn.frame2 = *b;
@@ -50,7 +53,8 @@ void Compiler::Sensors() {
       continue;
     }
     if (!ok) {
-      diag_.Error(sn.loc, ix_.Describe(e) + " cannot be compiled: what it measures does not resolve");
+      diag_.Error(sn.loc,
+                  ix_.Describe(e) + " cannot be compiled: what it measures does not resolve");
       continue;
     }
     sensor_index_[e] = static_cast<int>(model_.sensors.size());
@@ -115,22 +119,31 @@ void Compiler::CompileLogic(ElementIndex e, Switch& sw) {
   std::string text = ix_.SubstituteText(e, a->value, nullptr);
   std::string spaced;
   for (char ch : text) {
-    if (ch == '(' || ch == ')') spaced += std::string(" ") + ch + " ";
-    else spaced += ch;
+    if (ch == '(' || ch == ')')
+      spaced += std::string(" ") + ch + " ";
+    else
+      spaced += ch;
   }
   const SourceLoc loc = ix_.Loc(e, *a);
   std::vector<LogicToken::Op> ops;  // operator stack; kSwitch marks '('
-  auto precedence = [](LogicToken::Op op) { return op == LogicToken::kNot ? 3 : op == LogicToken::kAnd ? 2 : 1; };
+  auto precedence = [](LogicToken::Op op) {
+    return op == LogicToken::kNot ? 3 : op == LogicToken::kAnd ? 2 : 1;
+  };
   bool bad = false;
   for (std::string_view tok : SplitWhitespace(spaced)) {
     if (tok == "(") {
       ops.push_back(LogicToken::kSwitch);
     } else if (tok == ")") {
-      while (!ops.empty() && ops.back() != LogicToken::kSwitch) sw.logic.push_back({ops.back(), -1}), ops.pop_back();
-      if (ops.empty()) bad = true;
-      else ops.pop_back();
+      while (!ops.empty() && ops.back() != LogicToken::kSwitch)
+        sw.logic.push_back({ops.back(), -1}), ops.pop_back();
+      if (ops.empty())
+        bad = true;
+      else
+        ops.pop_back();
     } else if (tok == "AND" || tok == "OR" || tok == "NOT") {
-      const LogicToken::Op op = tok == "AND" ? LogicToken::kAnd : tok == "OR" ? LogicToken::kOr : LogicToken::kNot;
+      const LogicToken::Op op = tok == "AND"  ? LogicToken::kAnd
+                                : tok == "OR" ? LogicToken::kOr
+                                              : LogicToken::kNot;
       // NOT is a prefix operator (right-associative); AND and OR are left-associative.
       while (op != LogicToken::kNot && !ops.empty() && ops.back() != LogicToken::kSwitch &&
              precedence(ops.back()) >= precedence(op)) {
@@ -155,11 +168,14 @@ void Compiler::CompileLogic(ElementIndex e, Switch& sw) {
   // The expression must reduce to exactly one value.
   int depth = 0;
   for (const LogicToken& t : sw.logic) {
-    if (t.op == LogicToken::kSwitch) ++depth;
-    else if (t.op != LogicToken::kNot) --depth;
+    if (t.op == LogicToken::kSwitch)
+      ++depth;
+    else if (t.op != LogicToken::kNot)
+      --depth;
     if (depth < 1) bad = true;
   }
-  if (bad || depth != 1) diag_.Error(loc, "LOGIC_EXPRESSION \"" + text + "\" is not a well-formed expression");
+  if (bad || depth != 1)
+    diag_.Error(loc, "LOGIC_EXPRESSION \"" + text + "\" is not a well-formed expression");
 }
 
 void Compiler::JointStateChanges() {

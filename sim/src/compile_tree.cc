@@ -4,7 +4,8 @@
 
 namespace manikin::sim::compile_detail {
 
-std::optional<Frame> Compiler::FrameOf(ElementIndex owner, std::string_view mb, std::string_view ref) {
+std::optional<Frame> Compiler::FrameOf(ElementIndex owner, std::string_view mb,
+                                       std::string_view ref) {
   if (const ElementIndex c = ix_.FindChild(owner, mb); c != kNoElement) {
     Frame f;
     f.body = Ref(ix_, c, "BODY", kRefBody);
@@ -44,8 +45,9 @@ void Compiler::CollectJoints() {
     const auto parent = FrameOf(e, "CRDSYS_OBJECT_1.MB", "CRDSYS_OBJECT_1.REF");
     const auto child = FrameOf(e, "CRDSYS_OBJECT_2.MB", "");
     if (!parent || !child) {
-      diag_.Error(ix_.Loc(e), ix_.Describe(e) + " cannot be compiled: its coordinate systems do "
-                                                "not resolve (see manikin-check)");
+      diag_.Error(ix_.Loc(e), ix_.Describe(e) +
+                                  " cannot be compiled: its coordinate systems do "
+                                  "not resolve (see manikin-check)");
       continue;
     }
     if (joint_of_child_.count(child->body)) {
@@ -62,7 +64,8 @@ void Compiler::CollectJoints() {
 void Compiler::BuildTree() {
   // Breadth first from the reference space, so parents come before children.
   std::map<ElementIndex, std::vector<int>> children;  // parent body -> joints
-  for (int j = 0; j < static_cast<int>(joints_.size()); ++j) children[joints_[j].parent.body].push_back(j);
+  for (int j = 0; j < static_cast<int>(joints_.size()); ++j)
+    children[joints_[j].parent.body].push_back(j);
   std::deque<ElementIndex> queue = {kNoElement};
   while (!queue.empty()) {
     const ElementIndex parent_body = queue.front();
@@ -74,8 +77,9 @@ void Compiler::BuildTree() {
   }
   for (ElementIndex b : bodies_) {
     if (!body_index_.count(b)) {
-      diag_.Error(ix_.Loc(b), ix_.Describe(b) + " does not connect to the reference space and "
-                                                "cannot be simulated");
+      diag_.Error(ix_.Loc(b), ix_.Describe(b) +
+                                  " does not connect to the reference space and "
+                                  "cannot be simulated");
     }
   }
   model_.ResetInitialState();
@@ -103,7 +107,8 @@ void Compiler::AddJoint(const JointInfo& j) {
   if (n.name == "JOINT.FREE" && prescribed_joints_.count(j.element)) {
     // Same degrees of freedom (translation in frame 1, then rotation), as scalar axes that
     // a MOTION element can drive.
-    prims = {Primitive::kPrismaticX, Primitive::kPrismaticY, Primitive::kPrismaticZ, Primitive::kSpherical};
+    prims = {Primitive::kPrismaticX, Primitive::kPrismaticY, Primitive::kPrismaticZ,
+             Primitive::kSpherical};
   }
   model_.joint_first_link.push_back(model_.nlink());
   model_.joint_nlinks.push_back(static_cast<int>(prims.size()));
@@ -120,12 +125,13 @@ void Compiler::AddJoint(const JointInfo& j) {
     const std::vector<double>& v = *in;
     I << v[0], v[3], v[5], v[3], v[1], v[4], v[5], v[4], v[2];
   }
-  const Eigen::Matrix3d R_in = CompileOrientation(ix_, Ref(ix_, b, "ORIENT_INERTIA", kRefOrientation));
+  const Eigen::Matrix3d R_in =
+      CompileOrientation(ix_, Ref(ix_, b, "ORIENT_INERTIA", kRefOrientation));
   I = R_in * I * R_in.transpose();
   const SpatialTransform X_J2_body = SpatialTransform::FromPose(j.child.R, j.child.p);
-  const BodyIndex bi = model_.AddBody(std::string(Trim(ix_.at(b).node->Value("NAME"))), link,
-                                      X_J2_body.Inverse(), Number(ix_, b, "MASS", 0.0),
-                                      Vec3(ix_, b, "CENTRE_OF_GRAVITY"), I);
+  const BodyIndex bi =
+      model_.AddBody(std::string(Trim(ix_.at(b).node->Value("NAME"))), link, X_J2_body.Inverse(),
+                     Number(ix_, b, "MASS", 0.0), Vec3(ix_, b, "CENTRE_OF_GRAVITY"), I);
   model_.body_loc[bi] = ix_.Loc(b);
   model_.body_path[bi] = ix_.Path(b);
   if (const ElementIndex sys = ix_.at(b).system; sys != kNoElement) {
@@ -139,7 +145,8 @@ void Compiler::AddJoint(const JointInfo& j) {
 void Compiler::InitialState() {
   for (ElementIndex e = 0; e < static_cast<ElementIndex>(ix_.elements().size()); ++e) {
     const std::string& tag = ix_.at(e).node->name;
-    if (tag != "INITIAL.JOINT_POS" && tag != "INITIAL.JOINT_VEL" && tag != "INITIAL.JOINT_STATUS") continue;
+    if (tag != "INITIAL.JOINT_POS" && tag != "INITIAL.JOINT_VEL" && tag != "INITIAL.JOINT_STATUS")
+      continue;
     const ElementIndex je = Ref(ix_, e, "JOINT", kRefJoint);
     const auto it = joint_index_.find(je);
     if (it == joint_index_.end()) continue;  // unresolved or not compiled: reported elsewhere
@@ -162,7 +169,8 @@ void Compiler::SystemVelocities() {
       diag_.Error(ix_.Loc(e), "INITIAL.MB_VEL belongs inside the SYSTEM.MODEL it sets moving");
       continue;
     }
-    const Eigen::Vector3d V = Vec3(ix_, e, "LIN_VEL"), W = Vec3(ix_, e, "ANG_VEL"), c = Vec3(ix_, e, "CENTRE");
+    const Eigen::Vector3d V = Vec3(ix_, e, "LIN_VEL"), W = Vec3(ix_, e, "ANG_VEL"),
+                          c = Vec3(ix_, e, "CENTRE");
     Vector6d twist;  // [w; v] of the point at the reference-space origin
     twist << W, V - W.cross(c);
     State s = MakeInitialState(model_);
@@ -178,15 +186,18 @@ void Compiler::SystemVelocities() {
         // velocity): not a root of this system's motion.
         const BodyIndex pb = ParentBodyOfJoint(model_, j);
         if (pb >= 0 && model_.body_system[pb] != model_.body_system[model_.joint_child_body[j]]) {
-          diag_.Error(ix_.Loc(e), "INITIAL.MB_VEL: joint '" + model_.joint_name[j] +
-                                      "' hangs the system from another system's body; give its velocity relative "
-                                      "to that body with INITIAL.JOINT_VEL instead");
+          diag_.Error(
+              ix_.Loc(e),
+              "INITIAL.MB_VEL: joint '" + model_.joint_name[j] +
+                  "' hangs the system from another system's body; give its velocity relative "
+                  "to that body with INITIAL.JOINT_VEL instead");
           attached = true;
         }
         continue;
       }
       ++roots;
-      const int v0 = model_.link_v[first], nv = model_.link_v[last] + PrimitiveNv(model_.link_primitive[last]) - v0;
+      const int v0 = model_.link_v[first],
+                nv = model_.link_v[last] + PrimitiveNv(model_.link_primitive[last]) - v0;
       if (nv == 0) {
         diag_.Warning(ix_.Loc(e), "INITIAL.MB_VEL: joint '" + model_.joint_name[j] +
                                       "' fixes the system to the reference space; it cannot move");
@@ -201,13 +212,15 @@ void Compiler::SystemVelocities() {
       }
       const Eigen::VectorXd x = J.completeOrthogonalDecomposition().solve(twist);
       if ((J * x - twist).norm() > 1e-9 * (1.0 + twist.norm())) {
-        diag_.Warning(ix_.Loc(e), "INITIAL.MB_VEL: joint '" + model_.joint_name[j] +
-                                      "' cannot give its system the whole velocity; only the part along its "
-                                      "degrees of freedom is applied");
+        diag_.Warning(ix_.Loc(e),
+                      "INITIAL.MB_VEL: joint '" + model_.joint_name[j] +
+                          "' cannot give its system the whole velocity; only the part along its "
+                          "degrees of freedom is applied");
       }
       model_.v0.segment(v0, nv) += x;
     }
-    if (roots == 0 && !attached) diag_.Warning(ix_.Loc(e), "INITIAL.MB_VEL: the system has no joint on the reference space");
+    if (roots == 0 && !attached)
+      diag_.Warning(ix_.Loc(e), "INITIAL.MB_VEL: the system has no joint on the reference space");
   }
 }
 
@@ -216,13 +229,16 @@ void Compiler::JointPosition(ElementIndex e, JointIndex j) {
   for (const char* q : {"Q1", "Q2", "Q3", "Q4", "Q5", "Q6", "Q7"}) {
     if (n.Has(q)) {
       diag_.Error(ix_.Loc(e, *n.FindAttribute(q)),
-                  std::string(q) + ": generalised coordinates are not read by the solver; give the "
-                                   "position as D1..D3 and R1..R3 (or ORIENT)");
+                  std::string(q) +
+                      ": generalised coordinates are not read by the solver; give the "
+                      "position as D1..D3 and R1..R3 (or ORIENT)");
       return;
     }
   }
-  const Eigen::Vector3d d(Number(ix_, e, "D1", 0), Number(ix_, e, "D2", 0), Number(ix_, e, "D3", 0));
-  const std::array<double, 3> r = {Number(ix_, e, "R1", 0), Number(ix_, e, "R2", 0), Number(ix_, e, "R3", 0)};
+  const Eigen::Vector3d d(Number(ix_, e, "D1", 0), Number(ix_, e, "D2", 0),
+                          Number(ix_, e, "D3", 0));
+  const std::array<double, 3> r = {Number(ix_, e, "R1", 0), Number(ix_, e, "R2", 0),
+                                   Number(ix_, e, "R3", 0)};
   Eigen::Matrix3d R = SuccessiveRotation({0, 1, 2}, r);
   if (n.Has("ORIENT")) R = CompileOrientation(ix_, Ref(ix_, e, "ORIENT", kRefOrientation));
   const Eigen::Quaterniond Q(R);
@@ -233,14 +249,25 @@ void Compiler::JointPosition(ElementIndex e, JointIndex j) {
     const LinkIndex l = model_.joint_first_link[j] + k;
     double* q = model_.q0.data() + model_.link_q[l];
     switch (model_.link_primitive[l]) {
-      case Primitive::kFixed: break;
+      case Primitive::kFixed:
+        break;
       case Primitive::kRevoluteX:
       case Primitive::kRevoluteY:
-      case Primitive::kRevoluteZ: q[0] = r[rot++]; break;
-      case Primitive::kPrismaticX: q[0] = d[0]; break;
-      case Primitive::kPrismaticY: q[0] = d[1]; break;
-      case Primitive::kPrismaticZ: q[0] = d[2]; break;
-      case Primitive::kSpherical: q[0] = Q.w(), q[1] = Q.x(), q[2] = Q.y(), q[3] = Q.z(); break;
+      case Primitive::kRevoluteZ:
+        q[0] = r[rot++];
+        break;
+      case Primitive::kPrismaticX:
+        q[0] = d[0];
+        break;
+      case Primitive::kPrismaticY:
+        q[0] = d[1];
+        break;
+      case Primitive::kPrismaticZ:
+        q[0] = d[2];
+        break;
+      case Primitive::kSpherical:
+        q[0] = Q.w(), q[1] = Q.x(), q[2] = Q.y(), q[3] = Q.z();
+        break;
       case Primitive::kFree:
         q[0] = d[0], q[1] = d[1], q[2] = d[2];
         q[3] = Q.w(), q[4] = Q.x(), q[5] = Q.y(), q[6] = Q.z();
@@ -250,21 +277,32 @@ void Compiler::JointPosition(ElementIndex e, JointIndex j) {
 }
 
 void Compiler::JointVelocity(ElementIndex e, JointIndex j) {
-  const Eigen::Vector3d vd(Number(ix_, e, "V1", 0), Number(ix_, e, "V2", 0), Number(ix_, e, "V3", 0));
-  const Eigen::Vector3d w(Number(ix_, e, "V4", 0), Number(ix_, e, "V5", 0), Number(ix_, e, "V6", 0));
+  const Eigen::Vector3d vd(Number(ix_, e, "V1", 0), Number(ix_, e, "V2", 0),
+                           Number(ix_, e, "V3", 0));
+  const Eigen::Vector3d w(Number(ix_, e, "V4", 0), Number(ix_, e, "V5", 0),
+                          Number(ix_, e, "V6", 0));
   int rot = 0;
   for (int k = 0; k < model_.joint_nlinks[j]; ++k) {
     const LinkIndex l = model_.joint_first_link[j] + k;
     double* v = model_.v0.data() + model_.link_v[l];
     const double* q = model_.q0.data() + model_.link_q[l];
     switch (model_.link_primitive[l]) {
-      case Primitive::kFixed: break;
+      case Primitive::kFixed:
+        break;
       case Primitive::kRevoluteX:
       case Primitive::kRevoluteY:
-      case Primitive::kRevoluteZ: v[0] = w[rot++]; break;
-      case Primitive::kPrismaticX: v[0] = vd[0]; break;
-      case Primitive::kPrismaticY: v[0] = vd[1]; break;
-      case Primitive::kPrismaticZ: v[0] = vd[2]; break;
+      case Primitive::kRevoluteZ:
+        v[0] = w[rot++];
+        break;
+      case Primitive::kPrismaticX:
+        v[0] = vd[0];
+        break;
+      case Primitive::kPrismaticY:
+        v[0] = vd[1];
+        break;
+      case Primitive::kPrismaticZ:
+        v[0] = vd[2];
+        break;
       case Primitive::kSpherical: {
         const Eigen::Matrix3d R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
         Eigen::Map<Eigen::Vector3d> omega(v);
@@ -297,8 +335,8 @@ void Compiler::Control() {
                       "INT_MTH=\"" + std::string(method) + "\" is run as fixed-step EULER");
       }
       if (model_.time_end < model_.time_start) {
-        diag_.Error(ix_.Loc(e), "TIME_END " + FormatRoundTrip(model_.time_end) + " is before TIME_START " +
-                                    FormatRoundTrip(model_.time_start));
+        diag_.Error(ix_.Loc(e), "TIME_END " + FormatRoundTrip(model_.time_end) +
+                                    " is before TIME_START " + FormatRoundTrip(model_.time_start));
       }
     } else if (n.name == "CONTROL_OUTPUT") {
       model_.output_step = Number(ix_, e, "TIME_STEP", 0.0);

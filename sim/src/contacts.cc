@@ -16,7 +16,6 @@ double ThroughDepth(const Surface& a, const Surface& b) {
   return t;
 }
 
-
 // Slip speed over which Coulomb friction changes direction: 10 mm/s, small against impact
 // sliding speeds (m/s) and wide enough to stay stable at the models' 1e-5 s step.
 constexpr double kFrictionVelocity = 1e-2;  // [m/s]
@@ -32,8 +31,12 @@ PlacedSurface Place(const Kinematics& kin, const Surface& s) {
   const Eigen::Matrix3d R = R_WL * s.frame.R_LF;
   const Eigen::Vector3d c = p_WL + R_WL * s.frame.p_LoFo_L;
   switch (s.kind) {
-    case SurfaceKind::kEllipsoid: p.ellipsoid = {c, R, s.semi_axes, s.degree}; break;
-    case SurfaceKind::kCylinder: p.cylinder = {c, R, s.radius, s.length}; break;
+    case SurfaceKind::kEllipsoid:
+      p.ellipsoid = {c, R, s.semi_axes, s.degree};
+      break;
+    case SurfaceKind::kCylinder:
+      p.cylinder = {c, R, s.radius, s.length};
+      break;
     case SurfaceKind::kPlane:
       p.plane = {p_WL + R_WL * s.points[0], p_WL + R_WL * s.points[1], p_WL + R_WL * s.points[2]};
       break;
@@ -43,8 +46,10 @@ PlacedSurface Place(const Kinematics& kin, const Surface& s) {
 
 AlignedBox Box(const Surface& s, const PlacedSurface& p, double boundary_width) {
   switch (s.kind) {
-    case SurfaceKind::kEllipsoid: return CalcEllipsoidBoundingBox(p.ellipsoid);
-    case SurfaceKind::kCylinder: return CalcCylinderBoundingBox(p.cylinder);
+    case SurfaceKind::kEllipsoid:
+      return CalcEllipsoidBoundingBox(p.ellipsoid);
+    case SurfaceKind::kCylinder:
+      return CalcCylinderBoundingBox(p.cylinder);
     case SurfaceKind::kPlane: {
       if (std::isinf(boundary_width)) {
         const double big = std::numeric_limits<double>::max();
@@ -79,14 +84,16 @@ void BuildCache(const Model& m, ContactCache& c) {
     if (!c.pairs_of[s].empty()) c.surfaces.push_back(static_cast<int>(s));
     // The widest plane boundary of the contacts the surface is in.
     for (int p : c.pairs_of[s]) {
-      c.boundary_width[s] = std::max(c.boundary_width[s], m.contacts[m.contact_pairs[p].contact].boundary_width);
+      c.boundary_width[s] =
+          std::max(c.boundary_width[s], m.contacts[m.contact_pairs[p].contact].boundary_width);
     }
   }
 }
 
 }  // namespace
 
-Eigen::Vector3d CalcPointVelocity(const Kinematics& kin, LinkIndex link, const Eigen::Vector3d& p_W) {
+Eigen::Vector3d CalcPointVelocity(const Kinematics& kin, LinkIndex link,
+                                  const Eigen::Vector3d& p_W) {
   if (link == kWorld) return Eigen::Vector3d::Zero();
   const SpatialTransform& X = kin.X_link_world[link];
   const Vector6d& v = kin.v_link[link];
@@ -94,7 +101,8 @@ Eigen::Vector3d CalcPointVelocity(const Kinematics& kin, LinkIndex link, const E
   return X.R() * (v.tail<3>() + v.head<3>().cross(p_L));
 }
 
-void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, ElementLoads& loads, ContactCache& cache) {
+void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, ElementLoads& loads,
+                      ContactCache& cache) {
   loads.contact_force.assign(m.contacts.size(), Eigen::Vector3d::Zero());
   loads.contact_penetration.assign(m.contacts.size(), 0.0);
   loads.contact_pair_power.assign(m.contact_pairs.size(), 0.0);
@@ -134,13 +142,16 @@ void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, Ele
     ContactGeometry g;
     switch (sb.kind) {
       case SurfaceKind::kEllipsoid:
-        g = CalcEllipsoidEllipsoidContact(placed[cp.surface_a].ellipsoid, placed[cp.surface_b].ellipsoid, &cache.warm[p]);
+        g = CalcEllipsoidEllipsoidContact(placed[cp.surface_a].ellipsoid,
+                                          placed[cp.surface_b].ellipsoid, &cache.warm[p]);
         break;
       case SurfaceKind::kPlane:
-        g = CalcEllipsoidPlaneContact(placed[cp.surface_a].ellipsoid, placed[cp.surface_b].plane, ct.boundary_width);
+        g = CalcEllipsoidPlaneContact(placed[cp.surface_a].ellipsoid, placed[cp.surface_b].plane,
+                                      ct.boundary_width);
         break;
       case SurfaceKind::kCylinder:
-        g = CalcEllipsoidCylinderContact(placed[cp.surface_a].ellipsoid, placed[cp.surface_b].cylinder);
+        g = CalcEllipsoidCylinderContact(placed[cp.surface_a].ellipsoid,
+                                         placed[cp.surface_b].cylinder);
         break;
     }
     if (!g.touching) continue;
@@ -159,7 +170,8 @@ void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, Ele
     if (pen <= 0.0) continue;
 
     const Eigen::Vector3d& n = g.normal;  // from A towards B: the force on B
-    const Eigen::Vector3d v_rel = CalcPointVelocity(kin, sb.frame.link, g.point) - CalcPointVelocity(kin, sa.frame.link, g.point);
+    const Eigen::Vector3d v_rel = CalcPointVelocity(kin, sb.frame.link, g.point) -
+                                  CalcPointVelocity(kin, sa.frame.link, g.point);
     const double rate = -v_rel.dot(n);
     HysteresisState h = loads.hysteresis[cp.hysteresis];
     const CharacteristicLoad l = Evaluate(cp.characteristic, h, pen, rate);
@@ -173,7 +185,8 @@ void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, Ele
     Eigen::Vector3d F_B = Fn * n;
     double friction_power = 0.0;
     if (slip > 0.0 && (ct.friction_coefficient > 0.0 || ct.friction_function)) {
-      const double mu = ct.friction_function ? ct.friction_function->Evaluate(slip) : ct.friction_coefficient;
+      const double mu =
+          ct.friction_function ? ct.friction_function->Evaluate(slip) : ct.friction_coefficient;
       const double Ft = mu * Fn * std::tanh(slip / kFrictionVelocity);
       F_B -= Ft * (v_t / slip);
       friction_power = -Ft * slip;
@@ -209,7 +222,7 @@ std::vector<PairDistance> CalcContactPairDistances(const Model& m, const Kinemat
     // The thinner surface: A is always an ellipsoid; B an ellipsoid, a cylinder or a plane.
     r.thickness = sa.semi_axes.minCoeff();
     r.thinner = cp.surface_a;
-    const double tb = sb.kind == SurfaceKind::kEllipsoid ? sb.semi_axes.minCoeff()
+    const double tb = sb.kind == SurfaceKind::kEllipsoid  ? sb.semi_axes.minCoeff()
                       : sb.kind == SurfaceKind::kCylinder ? sb.radius
                                                           : INFINITY;
     if (tb < r.thickness) r.thickness = tb, r.thinner = cp.surface_b;
@@ -246,7 +259,8 @@ std::vector<PairDistance> CalcContactPairDistances(const Model& m, const Kinemat
           // projections onto u, a lower bound of the distance (exact for spheres).
           r.proximity = PairProximity::kFar;
           const Eigen::Vector3d& u = g.normal;
-          r.distance = u.dot(b.ellipsoid.center - a.ellipsoid.center) - CalcEllipsoidSupportValue(a.ellipsoid, u) -
+          r.distance = u.dot(b.ellipsoid.center - a.ellipsoid.center) -
+                       CalcEllipsoidSupportValue(a.ellipsoid, u) -
                        CalcEllipsoidSupportValue(b.ellipsoid, -u);
         }
         break;
@@ -260,7 +274,8 @@ std::vector<PairDistance> CalcContactPairDistances(const Model& m, const Kinemat
           // The query gives nothing when apart: the gap between the bounding spheres.
           r.proximity = PairProximity::kFar;
           const double gap = (b.cylinder.center - a.ellipsoid.center).norm() -
-                             CalcEllipsoidBoundingRadius(a.ellipsoid) - CalcCylinderBoundingRadius(b.cylinder);
+                             CalcEllipsoidBoundingRadius(a.ellipsoid) -
+                             CalcCylinderBoundingRadius(b.cylinder);
           r.distance = std::max(0.0, gap);
         }
         break;

@@ -15,25 +15,26 @@ namespace manikin::sim {
 namespace {
 
 // Rejects signals that are not a finite, strictly increasing time axis with finite values.
-void CheckSignal(const char* what, std::span<const double> t, std::span<const double> x, size_t min_samples) {
+void CheckSignal(const char* what, std::span<const double> t, std::span<const double> x,
+                 size_t min_samples) {
   if (t.size() != x.size()) {
-    throw std::invalid_argument(std::string(what) + ": " + std::to_string(t.size()) + " times but " +
-                                std::to_string(x.size()) + " values");
+    throw std::invalid_argument(std::string(what) + ": " + std::to_string(t.size()) +
+                                " times but " + std::to_string(x.size()) + " values");
   }
   if (t.size() < min_samples) {
-    throw std::invalid_argument(std::string(what) + ": " + std::to_string(t.size()) + " samples; it needs at least " +
-                                std::to_string(min_samples));
+    throw std::invalid_argument(std::string(what) + ": " + std::to_string(t.size()) +
+                                " samples; it needs at least " + std::to_string(min_samples));
   }
   for (size_t i = 0; i < t.size(); ++i) {
     if (!std::isfinite(t[i]) || !std::isfinite(x[i])) {
-      throw std::invalid_argument(std::string(what) + ": sample " + std::to_string(i) + " has time " +
-                                  FormatRoundTrip(t[i]) + " s and value " + FormatRoundTrip(x[i]) +
-                                  "; both must be finite");
+      throw std::invalid_argument(std::string(what) + ": sample " + std::to_string(i) +
+                                  " has time " + FormatRoundTrip(t[i]) + " s and value " +
+                                  FormatRoundTrip(x[i]) + "; both must be finite");
     }
     if (i > 0 && !(t[i] > t[i - 1])) {
-      throw std::invalid_argument(std::string(what) + ": time " + FormatRoundTrip(t[i]) + " s of sample " +
-                                  std::to_string(i) + " does not follow " + FormatRoundTrip(t[i - 1]) +
-                                  " s; the times must increase");
+      throw std::invalid_argument(std::string(what) + ": time " + FormatRoundTrip(t[i]) +
+                                  " s of sample " + std::to_string(i) + " does not follow " +
+                                  FormatRoundTrip(t[i - 1]) + " s; the times must increase");
     }
   }
 }
@@ -44,15 +45,17 @@ size_t WindowSamples(const char* what, std::span<const double> t, double duratio
   const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   for (size_t i = 1; i < t.size(); ++i) {
     if (std::abs((t[i] - t[i - 1]) - dt) > 1e-6 * dt) {
-      throw std::invalid_argument(std::string(what) + ": the sample interval at " + FormatRoundTrip(t[i - 1]) +
-                                  " s is " + FormatRoundTrip(t[i] - t[i - 1]) + " s, not the grid's " +
+      throw std::invalid_argument(std::string(what) + ": the sample interval at " +
+                                  FormatRoundTrip(t[i - 1]) + " s is " +
+                                  FormatRoundTrip(t[i] - t[i - 1]) + " s, not the grid's " +
                                   FormatRoundTrip(dt) + " s; a uniform grid is needed");
     }
   }
   const size_t m = static_cast<size_t>(std::max(1.0, std::round(duration / dt)));
   if (m > t.size()) {
-    throw std::invalid_argument(std::string(what) + ": the signal's " + std::to_string(t.size()) + " samples of " +
-                                FormatRoundTrip(dt) + " s are shorter than " + FormatRoundTrip(duration) + " s");
+    throw std::invalid_argument(std::string(what) + ": the signal's " + std::to_string(t.size()) +
+                                " samples of " + FormatRoundTrip(dt) + " s are shorter than " +
+                                FormatRoundTrip(duration) + " s");
   }
   return m;
 }
@@ -62,11 +65,13 @@ size_t WindowSamples(const char* what, std::span<const double> t, double duratio
 CriterionResult CalcHic(std::span<const double> t, std::span<const double> a, double window) {
   CheckSignal("CalcHic", t, a, 2);
   if (!(window > 0.0) || !std::isfinite(window)) {
-    throw std::invalid_argument("CalcHic: window = " + FormatRoundTrip(window) + " s must be finite and > 0");
+    throw std::invalid_argument("CalcHic: window = " + FormatRoundTrip(window) +
+                                " s must be finite and > 0");
   }
   // Cumulative integral by the trapezoid rule.
   std::vector<double> I(t.size(), 0.0);
-  for (size_t i = 1; i < t.size(); ++i) I[i] = I[i - 1] + 0.5 * (a[i] + a[i - 1]) * (t[i] - t[i - 1]);
+  for (size_t i = 1; i < t.size(); ++i)
+    I[i] = I[i - 1] + 0.5 * (a[i] + a[i - 1]) * (t[i] - t[i - 1]);
   CriterionResult best;
   const double slack = 1e-9 * window;  // a window of exactly `window` on a grid counts
   for (size_t i = 0; i + 1 < t.size(); ++i) {
@@ -81,7 +86,8 @@ CriterionResult CalcHic(std::span<const double> t, std::span<const double> a, do
   return best;
 }
 
-CriterionResult CalcContiguous3ms(std::span<const double> t, std::span<const double> x, double duration) {
+CriterionResult CalcContiguous3ms(std::span<const double> t, std::span<const double> x,
+                                  double duration) {
   CheckSignal("CalcContiguous3ms", t, x, 2);
   const size_t m = WindowSamples("CalcContiguous3ms", t, duration);
   CriterionResult best{-INFINITY, t.front(), t.front()};
@@ -94,7 +100,8 @@ CriterionResult CalcContiguous3ms(std::span<const double> t, std::span<const dou
   return best;
 }
 
-CriterionResult CalcCumulative3ms(std::span<const double> t, std::span<const double> x, double duration) {
+CriterionResult CalcCumulative3ms(std::span<const double> t, std::span<const double> x,
+                                  double duration) {
   CheckSignal("CalcCumulative3ms", t, x, 2);
   const size_t m = WindowSamples("CalcCumulative3ms", t, duration);
   std::vector<size_t> order(x.size());
@@ -106,13 +113,15 @@ CriterionResult CalcCumulative3ms(std::span<const double> t, std::span<const dou
   return {x[k], t[k], t[k]};
 }
 
-CriterionResult CalcViscousCriterion(std::span<const double> t, std::span<const double> D, double scale,
-                                     double deformation_constant, std::vector<double>* history) {
+CriterionResult CalcViscousCriterion(std::span<const double> t, std::span<const double> D,
+                                     double scale, double deformation_constant,
+                                     std::vector<double>* history) {
   CheckSignal("CalcViscousCriterion", t, D, 5);
-  if (!(deformation_constant > 0.0) || !std::isfinite(deformation_constant) || !std::isfinite(scale)) {
-    throw std::invalid_argument("CalcViscousCriterion: scale = " + FormatRoundTrip(scale) +
-                                " and deformation constant = " + FormatRoundTrip(deformation_constant) +
-                                " m must be finite, the constant > 0");
+  if (!(deformation_constant > 0.0) || !std::isfinite(deformation_constant) ||
+      !std::isfinite(scale)) {
+    throw std::invalid_argument(
+        "CalcViscousCriterion: scale = " + FormatRoundTrip(scale) + " and deformation constant = " +
+        FormatRoundTrip(deformation_constant) + " m must be finite, the constant > 0");
   }
   WindowSamples("CalcViscousCriterion", t, 0.0);  // the uniform grid
   const double dt = t[1] - t[0];
@@ -127,8 +136,9 @@ CriterionResult CalcViscousCriterion(std::span<const double> t, std::span<const 
   return best;
 }
 
-CriterionResult CalcNic(std::span<const double> t, std::span<const double> a_t1, std::span<const double> a_head,
-                        double t_end, double length, std::vector<double>* history) {
+CriterionResult CalcNic(std::span<const double> t, std::span<const double> a_t1,
+                        std::span<const double> a_head, double t_end, double length,
+                        std::vector<double>* history) {
   CheckSignal("CalcNic", t, a_t1, 1);
   CheckSignal("CalcNic", t, a_head, 1);
   if (!(length > 0.0) || !std::isfinite(length) || std::isnan(t_end)) {
@@ -154,9 +164,11 @@ CriterionResult CalcTimeAtLevel(std::span<const double> t, std::span<const doubl
   WindowSamples("CalcTimeAtLevel", t, 0.0);  // the uniform grid
   if (curve.empty()) throw std::invalid_argument("CalcTimeAtLevel: the limit curve has no points");
   for (size_t k = 0; k < curve.size(); ++k) {
-    if (!(curve[k].second > 0.0) || !std::isfinite(curve[k].first) || (k > 0 && !(curve[k].first > curve[k - 1].first))) {
+    if (!(curve[k].second > 0.0) || !std::isfinite(curve[k].first) ||
+        (k > 0 && !(curve[k].first > curve[k - 1].first))) {
       throw std::invalid_argument("CalcTimeAtLevel: limit point " + std::to_string(k) + " (" +
-                                  FormatRoundTrip(curve[k].first) + " s, " + FormatRoundTrip(curve[k].second) +
+                                  FormatRoundTrip(curve[k].first) + " s, " +
+                                  FormatRoundTrip(curve[k].second) +
                                   "): durations must increase and levels be > 0");
     }
   }
@@ -206,8 +218,8 @@ std::vector<std::vector<std::string>> CsvRows(const char* name, const char* csv,
     std::istringstream cells(line);
     while (std::getline(cells, cell, ',')) f.push_back(cell);
     if (f.size() != fields) {
-      throw std::logic_error(std::string(name) + ": row '" + line + "' has " + std::to_string(f.size()) +
-                             " fields, not " + std::to_string(fields));
+      throw std::logic_error(std::string(name) + ": row '" + line + "' has " +
+                             std::to_string(f.size()) + " fields, not " + std::to_string(fields));
     }
     rows.push_back(std::move(f));
   }
@@ -218,7 +230,8 @@ std::vector<std::vector<std::string>> CsvRows(const char* name, const char* csv,
 std::vector<NeckIntercepts> ParseInterceptTable(const char* name, const char* csv) {
   std::vector<NeckIntercepts> rows;
   for (const std::vector<std::string>& f : CsvRows(name, csv, 6)) {
-    rows.push_back({f[0], std::stod(f[1]), std::stod(f[2]), std::stod(f[3]), std::stod(f[4]), f[5]});
+    rows.push_back(
+        {f[0], std::stod(f[1]), std::stod(f[2]), std::stod(f[3]), std::stod(f[4]), f[5]});
   }
   return rows;
 }
@@ -230,18 +243,21 @@ const Row& FindIn(const char* what, const std::vector<Row>& table, const std::st
     if (r.occupant == occupant) return r;
     known += (known.empty() ? "" : ", ") + r.occupant;
   }
-  throw std::invalid_argument(std::string(what) + ": no intercepts for '" + occupant + "' (known: " + known + ")");
+  throw std::invalid_argument(std::string(what) + ": no intercepts for '" + occupant +
+                              "' (known: " + known + ")");
 }
 
 // The interaction criterion force / Fc + moment / Mc at every sample, each sample in the
 // quadrant of its signs (force >= 0 first, then moment >= 0); the maximum per quadrant.
-std::array<CriterionResult, 4> Interaction(const char* what, std::span<const double> t, std::span<const double> force,
+std::array<CriterionResult, 4> Interaction(const char* what, std::span<const double> t,
+                                           std::span<const double> force,
                                            std::span<const double> moment, const NeckIntercepts& c,
                                            std::array<std::vector<double>, 4>* history) {
   CheckSignal(what, t, force, 1);
   CheckSignal(what, t, moment, 1);
   if (!(c.force_positive > 0 && c.force_negative > 0 && c.flexion > 0 && c.extension > 0)) {
-    throw std::invalid_argument(std::string(what) + ": the intercepts of '" + c.occupant + "' must all be > 0");
+    throw std::invalid_argument(std::string(what) + ": the intercepts of '" + c.occupant +
+                                "' must all be > 0");
   }
   std::array<CriterionResult, 4> q{};  // (+F, +M), (+F, -M), (-F, +M), (-F, -M)
   if (history) {
@@ -262,12 +278,14 @@ std::array<CriterionResult, 4> Interaction(const char* what, std::span<const dou
 }  // namespace
 
 const std::vector<NeckIntercepts>& NijInterceptTable() {
-  static const std::vector<NeckIntercepts> table = ParseInterceptTable("nij_intercepts.csv", kNijInterceptsCsv);
+  static const std::vector<NeckIntercepts> table =
+      ParseInterceptTable("nij_intercepts.csv", kNijInterceptsCsv);
   return table;
 }
 
 const std::vector<NeckIntercepts>& NkmInterceptTable() {
-  static const std::vector<NeckIntercepts> table = ParseInterceptTable("nkm_intercepts.csv", kNkmInterceptsCsv);
+  static const std::vector<NeckIntercepts> table =
+      ParseInterceptTable("nkm_intercepts.csv", kNkmInterceptsCsv);
   return table;
 }
 
@@ -299,7 +317,8 @@ const LimitCurve& FindLimitCurve(const std::string& name) {
     if (c.name == name) return c;
     known += (known.empty() ? "" : ", ") + c.name;
   }
-  throw std::invalid_argument("FindLimitCurve: no limit curve '" + name + "' (known: " + known + ")");
+  throw std::invalid_argument("FindLimitCurve: no limit curve '" + name + "' (known: " + known +
+                              ")");
 }
 
 extern const char* const kCtiInterceptsCsv;
@@ -319,8 +338,8 @@ const CtiIntercepts& FindCtiIntercepts(const std::string& occupant) {
   return FindIn("FindCtiIntercepts", CtiInterceptTable(), occupant);
 }
 
-CriterionResult CalcCti(std::span<const double> t, std::span<const double> a, std::span<const double> D,
-                        const CtiIntercepts& c) {
+CriterionResult CalcCti(std::span<const double> t, std::span<const double> a,
+                        std::span<const double> D, const CtiIntercepts& c) {
   CheckSignal("CalcCti", t, D, 2);
   if (!(c.acceleration_g > 0 && c.deflection > 0)) {
     throw std::invalid_argument("CalcCti: the intercepts of '" + c.occupant + "' must be > 0");
@@ -336,7 +355,8 @@ NijResult CalcNij(std::span<const double> t, std::span<const double> fz, std::sp
   CheckSignal("CalcNij", t, fx, 1);
   CheckSignal("CalcNij", t, my, 1);
   if (!std::isfinite(condyle_offset)) {
-    throw std::invalid_argument("CalcNij: the condyle offset " + FormatRoundTrip(condyle_offset) + " m must be finite");
+    throw std::invalid_argument("CalcNij: the condyle offset " + FormatRoundTrip(condyle_offset) +
+                                " m must be finite");
   }
   std::vector<double> m_oc(t.size());
   for (size_t i = 0; i < t.size(); ++i) m_oc[i] = my[i] - condyle_offset * fx[i];

@@ -23,22 +23,34 @@ inline int ActiveNv(const Model& m, const State& s, LinkIndex i) {
   return PrimitiveNv(m.link_primitive[i]);
 }
 
-SubspaceMatrix Subspace(const Model& m, LinkIndex i) { return PrimitiveSubspace(m.link_primitive[i]); }
+SubspaceMatrix Subspace(const Model& m, LinkIndex i) {
+  return PrimitiveSubspace(m.link_primitive[i]);
+}
 
-Eigen::Quaterniond Quat(const double* q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized(); }
+Eigen::Quaterniond Quat(const double* q) {
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+}
 
 }  // namespace
 
 SpatialTransform PrimitiveTransform(Primitive p, const double* q) {
   switch (p) {
-    case Primitive::kFixed: return {};
-    case Primitive::kRevoluteX: return {ElementaryRotation(0, q[0]).transpose(), Eigen::Vector3d::Zero()};
-    case Primitive::kRevoluteY: return {ElementaryRotation(1, q[0]).transpose(), Eigen::Vector3d::Zero()};
-    case Primitive::kRevoluteZ: return {ElementaryRotation(2, q[0]).transpose(), Eigen::Vector3d::Zero()};
-    case Primitive::kPrismaticX: return {Eigen::Matrix3d::Identity(), Eigen::Vector3d(q[0], 0, 0)};
-    case Primitive::kPrismaticY: return {Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, q[0], 0)};
-    case Primitive::kPrismaticZ: return {Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, q[0])};
-    case Primitive::kSpherical: return {Quat(q).toRotationMatrix().transpose(), Eigen::Vector3d::Zero()};
+    case Primitive::kFixed:
+      return {};
+    case Primitive::kRevoluteX:
+      return {ElementaryRotation(0, q[0]).transpose(), Eigen::Vector3d::Zero()};
+    case Primitive::kRevoluteY:
+      return {ElementaryRotation(1, q[0]).transpose(), Eigen::Vector3d::Zero()};
+    case Primitive::kRevoluteZ:
+      return {ElementaryRotation(2, q[0]).transpose(), Eigen::Vector3d::Zero()};
+    case Primitive::kPrismaticX:
+      return {Eigen::Matrix3d::Identity(), Eigen::Vector3d(q[0], 0, 0)};
+    case Primitive::kPrismaticY:
+      return {Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, q[0], 0)};
+    case Primitive::kPrismaticZ:
+      return {Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, q[0])};
+    case Primitive::kSpherical:
+      return {Quat(q).toRotationMatrix().transpose(), Eigen::Vector3d::Zero()};
     case Primitive::kFree:
       return {Quat(q + 3).toRotationMatrix().transpose(), Eigen::Vector3d(q[0], q[1], q[2])};
   }
@@ -52,19 +64,22 @@ void ForwardKinematics(const Model& m, const State& s, Kinematics& kin) {
   kin.v_link.resize(n);
   for (LinkIndex i = 0; i < n; ++i) {
     const LinkIndex p = m.link_parent[i];
-    kin.X_link_parent[i] = PrimitiveTransform(m.link_primitive[i], s.q.data() + m.link_q[i]) * m.link_X_tree[i];
-    kin.X_link_world[i] = p == kWorld ? kin.X_link_parent[i] : kin.X_link_parent[i] * kin.X_link_world[p];
+    kin.X_link_parent[i] =
+        PrimitiveTransform(m.link_primitive[i], s.q.data() + m.link_q[i]) * m.link_X_tree[i];
+    kin.X_link_world[i] =
+        p == kWorld ? kin.X_link_parent[i] : kin.X_link_parent[i] * kin.X_link_world[p];
     Vector6d v = p == kWorld ? Vector6d::Zero() : kin.X_link_parent[i].Motion(kin.v_link[p]);
     if (const int k = ActiveNv(m, s, i)) v += Subspace(m, i) * s.v.segment(m.link_v[i], k);
     kin.v_link[i] = v;
   }
 }
 
-void CalcFieldForces(const Model& m, const Kinematics& kin, double time, std::vector<Vector6d>& f_ext,
-                     bool varying_only) {
+void CalcFieldForces(const Model& m, const Kinematics& kin, double time,
+                     std::vector<Vector6d>& f_ext, bool varying_only) {
   f_ext.assign(m.nlink(), Vector6d::Zero());
   for (const AccelerationField& field : m.fields) {
-    const Eigen::Vector3d a_W = varying_only ? Eigen::Vector3d(field.At(time) - field.constant) : field.At(time);
+    const Eigen::Vector3d a_W =
+        varying_only ? Eigen::Vector3d(field.At(time) - field.constant) : field.At(time);
     if (a_W.isZero(0.0)) continue;
     for (LinkIndex i = 0; i < m.nlink(); ++i) {
       if (m.link_mass[i] == 0.0 || !field.on_link[i]) continue;
@@ -98,8 +113,11 @@ Eigen::VectorXd ForwardDynamics(const Model& m, const State& s, const Kinematics
   thread_local std::vector<Vector6d> U1, S1;
   thread_local std::vector<double> D1, u1;
   IA.resize(n), pA.resize(n), c.resize(n), a.resize(n), U.resize(n), Dinv.resize(n), u.resize(n);
-  U3.resize(n), Dinv3.resize(n), u3.resize(n), L6.resize(n), U1.resize(n), S1.resize(n), D1.resize(n), u1.resize(n);
-  auto ball = [&](LinkIndex i, int k) { return k == 3 && m.link_primitive[i] == Primitive::kSpherical; };
+  U3.resize(n), Dinv3.resize(n), u3.resize(n), L6.resize(n), U1.resize(n), S1.resize(n),
+      D1.resize(n), u1.resize(n);
+  auto ball = [&](LinkIndex i, int k) {
+    return k == 3 && m.link_primitive[i] == Primitive::kSpherical;
+  };
   auto free = [&](LinkIndex i, int k) { return k == 6 && m.link_primitive[i] == Primitive::kFree; };
   // The active degrees of freedom of each link, once (locks are fixed during a call).
   thread_local std::vector<int> nv;
@@ -110,9 +128,12 @@ Eigen::VectorXd ForwardDynamics(const Model& m, const State& s, const Kinematics
   for (LinkIndex i = 0; i < n; ++i) {
     const int k = nv[i];
     Vector6d vJ = Vector6d::Zero();
-    if (ball(i, k)) vJ.head<3>() = s.v.segment<3>(m.link_v[i]);
-    else if (free(i, k)) vJ = s.v.segment<6>(m.link_v[i]);
-    else if (k) vJ = Subspace(m, i) * s.v.segment(m.link_v[i], k);
+    if (ball(i, k))
+      vJ.head<3>() = s.v.segment<3>(m.link_v[i]);
+    else if (free(i, k))
+      vJ = s.v.segment<6>(m.link_v[i]);
+    else if (k)
+      vJ = Subspace(m, i) * s.v.segment(m.link_v[i], k);
     c[i] = CrossMotion(kin.v_link[i], vJ);
     IA[i] = m.link_inertia[i];
     pA[i] = CrossForce(kin.v_link[i], m.link_inertia[i] * kin.v_link[i]);
@@ -122,7 +143,8 @@ Eigen::VectorXd ForwardDynamics(const Model& m, const State& s, const Kinematics
   // articulated-body sense, with S qdd in the bias acceleration (Featherstone §7.2).
   auto prescribed = [&](LinkIndex i) { return nv[i] > 0 && m.link_prescribed[i] >= 0; };
   for (LinkIndex i = 0; i < n; ++i) {
-    if (prescribed(i)) c[i] += Subspace(m, i).col(0) * m.prescribed[m.link_prescribed[i]].Acceleration(s.time);
+    if (prescribed(i))
+      c[i] += Subspace(m, i).col(0) * m.prescribed[m.link_prescribed[i]].Acceleration(s.time);
   }
   // Pass 2: articulated inertias from the leaves to the roots.
   for (LinkIndex i = n - 1; i >= 0; --i) {
@@ -215,14 +237,16 @@ Eigen::VectorXd ForwardDynamics(const Model& m, const State& s, const Kinematics
   return qdd;
 }
 
-void GeneralisedForces(const Model& m, const State& s, const Kinematics& kin, const std::vector<Vector6d>& f_ext,
-                       Eigen::VectorXd& tau) {
+void GeneralisedForces(const Model& m, const State& s, const Kinematics& kin,
+                       const std::vector<Vector6d>& f_ext, Eigen::VectorXd& tau) {
   thread_local std::vector<Vector6d> f;  // reused: called every step for the energy balance
   f = f_ext;
   tau.setZero(m.nv);
   for (LinkIndex i = m.nlink() - 1; i >= 0; --i) {
-    if (const int k = ActiveNv(m, s, i)) tau.segment(m.link_v[i], k) = Subspace(m, i).transpose() * f[i];
-    if (const LinkIndex p = m.link_parent[i]; p != kWorld) f[p] += kin.X_link_parent[i].InverseForce(f[i]);
+    if (const int k = ActiveNv(m, s, i))
+      tau.segment(m.link_v[i], k) = Subspace(m, i).transpose() * f[i];
+    if (const LinkIndex p = m.link_parent[i]; p != kWorld)
+      f[p] += kin.X_link_parent[i].InverseForce(f[i]);
   }
 }
 
@@ -254,8 +278,10 @@ Eigen::VectorXd InverseDynamics(const Model& m, const State& s, const Kinematics
   }
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(m.nv);
   for (LinkIndex i = n - 1; i >= 0; --i) {
-    if (const int k = ActiveNv(m, s, i)) tau.segment(m.link_v[i], k) = Subspace(m, i).transpose() * f[i];
-    if (const LinkIndex p = m.link_parent[i]; p != kWorld) f[p] += kin.X_link_parent[i].InverseForce(f[i]);
+    if (const int k = ActiveNv(m, s, i))
+      tau.segment(m.link_v[i], k) = Subspace(m, i).transpose() * f[i];
+    if (const LinkIndex p = m.link_parent[i]; p != kWorld)
+      f[p] += kin.X_link_parent[i].InverseForce(f[i]);
   }
   if (f_joint) *f_joint = f;
   return tau;
@@ -266,7 +292,8 @@ Eigen::MatrixXd MassMatrix(const Model& m, const State& s, const Kinematics& kin
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m.nv, m.nv);
   std::vector<Matrix6d> Ic(m.link_inertia);
   for (LinkIndex i = n - 1; i >= 0; --i) {
-    if (const LinkIndex p = m.link_parent[i]; p != kWorld) Ic[p] += kin.X_link_parent[i].InertiaToParent(Ic[i]);
+    if (const LinkIndex p = m.link_parent[i]; p != kWorld)
+      Ic[p] += kin.X_link_parent[i].InertiaToParent(Ic[i]);
   }
   for (LinkIndex i = 0; i < n; ++i) {
     const int nvi = PrimitiveNv(m.link_primitive[i]);
@@ -295,7 +322,8 @@ Eigen::MatrixXd MassMatrix(const Model& m, const State& s, const Kinematics& kin
 
 double KineticEnergy(const Model& m, const Kinematics& kin) {
   double T = 0.0;
-  for (LinkIndex i = 0; i < m.nlink(); ++i) T += 0.5 * kin.v_link[i].dot(m.link_inertia[i] * kin.v_link[i]);
+  for (LinkIndex i = 0; i < m.nlink(); ++i)
+    T += 0.5 * kin.v_link[i].dot(m.link_inertia[i] * kin.v_link[i]);
   return T;
 }
 

@@ -48,14 +48,16 @@ int CfcClassOf(const std::string& filter) {
 std::vector<double> CfcCoefficients(double cfc, double dt, double design_constant) {
   const double wd = 2.0 * std::numbers::pi * cfc * design_constant;
   if (!(cfc > 0.0) || !(dt > 0.0) || !(design_constant > 0.0) || !(wd * dt < std::numbers::pi)) {
-    throw std::invalid_argument("CfcCoefficients: cfc = " + FormatRoundTrip(cfc) + ", dt = " + FormatRoundTrip(dt) +
-                                " s and design constant " + FormatRoundTrip(design_constant) +
-                                " need cfc > 0, dt > 0 and a design frequency below the Nyquist frequency 1/(2 dt)");
+    throw std::invalid_argument(
+        "CfcCoefficients: cfc = " + FormatRoundTrip(cfc) + ", dt = " + FormatRoundTrip(dt) +
+        " s and design constant " + FormatRoundTrip(design_constant) +
+        " need cfc > 0, dt > 0 and a design frequency below the Nyquist frequency 1/(2 dt)");
   }
   const double wa = std::tan(wd * dt / 2.0);
   const double D = 1.0 + std::numbers::sqrt2 * wa + wa * wa;
   const double a0 = wa * wa / D;
-  return {a0, 2.0 * a0, a0, -2.0 * (wa * wa - 1.0) / D, (-1.0 + std::numbers::sqrt2 * wa - wa * wa) / D};
+  return {a0, 2.0 * a0, a0, -2.0 * (wa * wa - 1.0) / D,
+          (-1.0 + std::numbers::sqrt2 * wa - wa * wa) / D};
 }
 
 double CfcGain(double f, double cfc, double dt, double design_constant) {
@@ -64,23 +66,26 @@ double CfcGain(double f, double cfc, double dt, double design_constant) {
   return 1.0 / (1.0 + r * r * r * r);
 }
 
-std::vector<double> FilterCfc(std::span<const double> x, double dt, double cfc, const CfcFilterOptions& options) {
+std::vector<double> FilterCfc(std::span<const double> x, double dt, double cfc,
+                              const CfcFilterOptions& options) {
   for (size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i])) {
-      throw std::invalid_argument("FilterCfc: sample " + std::to_string(i) + " is " + FormatRoundTrip(x[i]) +
-                                  "; a filtered signal must be finite");
+      throw std::invalid_argument("FilterCfc: sample " + std::to_string(i) + " is " +
+                                  FormatRoundTrip(x[i]) + "; a filtered signal must be finite");
     }
   }
   const std::vector<double> c = CfcCoefficients(cfc, dt, options.design_constant);
   if (x.size() < 3) return {x.begin(), x.end()};
-  const size_t n = std::min(x.size() - 1, static_cast<size_t>(std::max(0.0, std::round(options.padding_time / dt))));
+  const size_t n = std::min(
+      x.size() - 1, static_cast<size_t>(std::max(0.0, std::round(options.padding_time / dt))));
   // Forward over the padded signal, then backward (reverse, pass, reverse).
   std::vector<double> y = Padded(x, n);
   Pass(c, y);
   std::reverse(y.begin(), y.end());
   Pass(c, y);
   std::reverse(y.begin(), y.end());
-  return {y.begin() + static_cast<std::ptrdiff_t>(n), y.begin() + static_cast<std::ptrdiff_t>(n + x.size())};
+  return {y.begin() + static_cast<std::ptrdiff_t>(n),
+          y.begin() + static_cast<std::ptrdiff_t>(n + x.size())};
 }
 
 }  // namespace manikin::sim

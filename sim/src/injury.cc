@@ -26,9 +26,10 @@ double GridInterval(const std::string& what, std::span<const double> t) {
   const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   for (size_t i = 1; i < t.size(); ++i) {
     if (!(std::abs((t[i] - t[i - 1]) - dt) <= 1e-6 * dt)) {
-      throw std::invalid_argument(what + ": the sample interval at t = " + FormatRoundTrip(t[i - 1]) + " s is " +
-                                  FormatRoundTrip(t[i] - t[i - 1]) + " s, not the grid's " + FormatRoundTrip(dt) +
-                                  " s; filtering needs a uniform grid");
+      throw std::invalid_argument(
+          what + ": the sample interval at t = " + FormatRoundTrip(t[i - 1]) + " s is " +
+          FormatRoundTrip(t[i] - t[i - 1]) + " s, not the grid's " + FormatRoundTrip(dt) +
+          " s; filtering needs a uniform grid");
     }
   }
   return dt;
@@ -36,7 +37,8 @@ double GridInterval(const std::string& what, std::span<const double> t) {
 
 std::string Describe(const std::vector<InjurySignal>& inputs) {
   std::string s;
-  for (const InjurySignal& in : inputs) s += (s.empty() ? "" : " ") + in.name + "(" + in.filter + ")";
+  for (const InjurySignal& in : inputs)
+    s += (s.empty() ? "" : " ") + in.name + "(" + in.filter + ")";
   return s;
 }
 
@@ -58,7 +60,8 @@ std::string Fmt(double v) { return FormatRoundTrip(v); }
 
 }  // namespace
 
-std::vector<double> Resample(std::span<const double> from, std::span<const double> x, std::span<const double> to) {
+std::vector<double> Resample(std::span<const double> from, std::span<const double> x,
+                             std::span<const double> to) {
   std::vector<double> y(to.size());
   size_t k = 0;
   for (size_t i = 0; i < to.size(); ++i) {
@@ -81,13 +84,14 @@ std::vector<double> Resample(std::span<const double> from, std::span<const doubl
 
 std::vector<std::vector<double>> FilterChannels(const std::vector<Channel>& channels,
                                                 const std::vector<std::vector<double>>& raw,
-                                                std::span<const double> time, const CfcFilterOptions& options) {
+                                                std::span<const double> time,
+                                                const CfcFilterOptions& options) {
   std::vector<std::vector<double>> out(raw);
   double dt = -1.0;
   for (size_t c = 0; c < channels.size(); ++c) {
     if (channels[c].cfc <= 0 || channels[c].resultant_of_previous) continue;
-    const std::string what = "channel " + channels[c].column.signal + " " + channels[c].column.component + " (" +
-                             channels[c].column.filter + ")";
+    const std::string what = "channel " + channels[c].column.signal + " " +
+                             channels[c].column.component + " (" + channels[c].column.filter + ")";
     if (dt < 0) dt = GridInterval(what, time);
     if (raw[c].size() < 3) continue;
     try {
@@ -99,7 +103,8 @@ std::vector<std::vector<double>> FilterChannels(const std::vector<Channel>& chan
   for (size_t c = 0; c < channels.size(); ++c) {
     if (!channels[c].resultant_of_previous || c < 3) continue;
     for (size_t i = 0; i < out[c].size(); ++i) {
-      out[c][i] = std::sqrt(out[c - 3][i] * out[c - 3][i] + out[c - 2][i] * out[c - 2][i] + out[c - 1][i] * out[c - 1][i]);
+      out[c][i] = std::sqrt(out[c - 3][i] * out[c - 3][i] + out[c - 2][i] * out[c - 2][i] +
+                            out[c - 1][i] * out[c - 1][i]);
     }
   }
   return out;
@@ -122,7 +127,9 @@ void ResolveTableKey(Injury& inj) {
       break;
     case InjuryKind::kFnic:
       if (key.empty()) {
-        key = inj.option == "TENSION" ? "r94_neck_tension" : inj.option == "SHEAR" ? "r94_neck_shear" : "r94_neck_extension";
+        key = inj.option == "TENSION" ? "r94_neck_tension"
+              : inj.option == "SHEAR" ? "r94_neck_shear"
+                                      : "r94_neck_extension";
       }
       FindLimitCurve(key);
       break;
@@ -130,7 +137,8 @@ void ResolveTableKey(Injury& inj) {
       if (key.empty()) key = "r94_femur_compression";
       FindLimitCurve(key);
       break;
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -157,7 +165,8 @@ InjuryOutcome EvaluateInjury(const Injury& inj, const std::vector<InjurySignal>&
     s.time = t;
   }
   o.time = t;
-  auto history = [&](const std::string& component, const std::string& unit, std::vector<double> values) {
+  auto history = [&](const std::string& component, const std::string& unit,
+                     std::vector<double> values) {
     o.columns.push_back({inj.name, component, unit, in.front().filter});
     o.histories.push_back(std::move(values));
   };
@@ -178,7 +187,9 @@ InjuryOutcome EvaluateInjury(const Injury& inj, const std::vector<InjurySignal>&
           set(CalcHic(t, a_g, inj.window), "-");
           p.note = "window " + Fmt(inj.window) + " s";
         } else {
-          set(inj.kind == InjuryKind::kContiguous3ms ? CalcContiguous3ms(t, a_g) : CalcCumulative3ms(t, a_g), "g");
+          set(inj.kind == InjuryKind::kContiguous3ms ? CalcContiguous3ms(t, a_g)
+                                                     : CalcCumulative3ms(t, a_g),
+              "g");
         }
         history("acceleration", "g", std::move(a_g));
         break;
@@ -187,14 +198,15 @@ InjuryOutcome EvaluateInjury(const Injury& inj, const std::vector<InjurySignal>&
         const std::vector<double> D = Deflection(in[0].channels[0]);
         std::vector<double> vc;
         set(CalcViscousCriterion(t, D, inj.scale, inj.deform_const * inj.chest_depth, &vc), "m/s");
-        p.note = "chest depth " + Fmt(inj.chest_depth) + " m, scale " + Fmt(inj.scale) + ", deformation constant " +
-                 Fmt(inj.deform_const);
+        p.note = "chest depth " + Fmt(inj.chest_depth) + " m, scale " + Fmt(inj.scale) +
+                 ", deformation constant " + Fmt(inj.deform_const);
         history("deflection", "m", D);
         history("VC", "m/s", std::move(vc));
         break;
       }
       case InjuryKind::kLoadCell: {
-        const std::vector<double>& x = in[0].channels[std::min<size_t>(inj.component, in[0].channels.size() - 1)];
+        const std::vector<double>& x =
+            in[0].channels[std::min<size_t>(inj.component, in[0].channels.size() - 1)];
         size_t k = 0;
         for (size_t i = 1; i < x.size(); ++i) {
           if (std::abs(x[i]) > std::abs(x[k])) k = i;
@@ -217,16 +229,21 @@ InjuryOutcome EvaluateInjury(const Injury& inj, const std::vector<InjurySignal>&
         if (inj.kind == InjuryKind::kNij) {
           static const std::vector<std::string> kCases = {"NTE", "NTF", "NCE", "NCF"};
           const size_t c = std::find(kCases.begin(), kCases.end(), inj.option) - kCases.begin();
-          if (c >= kCases.size()) throw std::invalid_argument("LOAD_CASE \"" + inj.option + "\" is not NTE, NTF, NCE or NCF");
+          if (c >= kCases.size())
+            throw std::invalid_argument("LOAD_CASE \"" + inj.option +
+                                        "\" is not NTE, NTF, NCE or NCF");
           std::array<std::vector<double>, 4> h;
-          const NijResult r = CalcNij(t, fz, fx, my, FindNijIntercepts(inj.table_key), inj.condyle_offset, &h);
+          const NijResult r =
+              CalcNij(t, fz, fx, my, FindNijIntercepts(inj.table_key), inj.condyle_offset, &h);
           const CriterionResult* by_case[4] = {&r.nte, &r.ntf, &r.nce, &r.ncf};
           set(*by_case[c], "-");
           history(inj.option, "-", std::move(h[c]));
         } else if (inj.kind == InjuryKind::kNkm) {
           static const std::vector<std::string> kCases = {"NFA", "NEA", "NFP", "NEP"};
           const size_t c = std::find(kCases.begin(), kCases.end(), inj.option) - kCases.begin();
-          if (c >= kCases.size()) throw std::invalid_argument("LOAD_CASE \"" + inj.option + "\" is not NFA, NEA, NFP or NEP");
+          if (c >= kCases.size())
+            throw std::invalid_argument("LOAD_CASE \"" + inj.option +
+                                        "\" is not NFA, NEA, NFP or NEP");
           std::array<std::vector<double>, 4> h;
           const NkmResult r = CalcNkm(t, fx, m_oc, FindNkmIntercepts(inj.table_key), &h);
           const CriterionResult* by_case[4] = {&r.nfa, &r.nea, &r.nfp, &r.nep};
@@ -245,7 +262,9 @@ InjuryOutcome EvaluateInjury(const Injury& inj, const std::vector<InjurySignal>&
           p.t1 = p.t2 = r.t2;
           p.note = "time at level against " + curve.name + " (" + curve.source + ", " + curve.unit +
                    "), maximum at a duration of " + Fmt(r.t1) + " s";
-          history(inj.option == "TENSION" ? "tension" : inj.option == "SHEAR" ? "shear" : "extension moment",
+          history(inj.option == "TENSION" ? "tension"
+                  : inj.option == "SHEAR" ? "shear"
+                                          : "extension moment",
                   curve.unit, std::move(load));
           p.unit = "-";
         }
@@ -255,20 +274,22 @@ InjuryOutcome EvaluateInjury(const Injury& inj, const std::vector<InjurySignal>&
         const std::vector<double>& fz = in[0].channels[2];
         std::vector<double> compression(t.size());
         for (size_t i = 0; i < t.size(); ++i) compression[i] = std::max(-fz[i], 0.0);
-        const size_t k = std::max_element(compression.begin(), compression.end()) - compression.begin();
+        const size_t k =
+            std::max_element(compression.begin(), compression.end()) - compression.begin();
         p.value = compression[k];
         p.t1 = p.t2 = t[k];
         p.unit = "N";
         const LimitCurve& curve = FindLimitCurve(inj.table_key);
         const CriterionResult r = CalcTimeAtLevel(t, compression, curve.points);
-        p.note = "peak axial compression; time at level against " + curve.name + " (" + curve.source + "): " +
-                 Fmt(r.value);
+        p.note = "peak axial compression; time at level against " + curve.name + " (" +
+                 curve.source + "): " + Fmt(r.value);
         history("compression", "N", std::move(compression));
         break;
       }
       case InjuryKind::kNic: {
         std::vector<double> nic;
-        const double t_end = inj.time_end > 0 ? inj.time_end : std::numeric_limits<double>::infinity();
+        const double t_end =
+            inj.time_end > 0 ? inj.time_end : std::numeric_limits<double>::infinity();
         set(CalcNic(t, in[0].channels[0], in[1].channels[0], t_end, inj.length, &nic), "m^2/s^2");
         if (inj.time_end > 0) p.note = "up to " + Fmt(inj.time_end) + " s";
         history("NIC", "m^2/s^2", std::move(nic));
@@ -276,9 +297,11 @@ InjuryOutcome EvaluateInjury(const Injury& inj, const std::vector<InjurySignal>&
       }
       case InjuryKind::kCti: {
         const CtiIntercepts& c = FindCtiIntercepts(inj.table_key);
-        set(CalcCti(t, Scaled(in[0].channels.back(), 1.0 / kStandardGravity), Deflection(in[1].channels[0]), c), "-");
-        p.note = "intercepts " + c.occupant + ": " + Fmt(c.acceleration_g) + " g, " + Fmt(c.deflection) + " m (" +
-                 c.source + ")";
+        set(CalcCti(t, Scaled(in[0].channels.back(), 1.0 / kStandardGravity),
+                    Deflection(in[1].channels[0]), c),
+            "-");
+        p.note = "intercepts " + c.occupant + ": " + Fmt(c.acceleration_g) + " g, " +
+                 Fmt(c.deflection) + " m (" + c.source + ")";
         break;
       }
     }
@@ -298,9 +321,10 @@ std::string FormatPeakCsv(const std::string& title, const std::vector<PeakValue>
   o << "# manikin peak 1\n# " << title << "\n"
     << "criterion,element,value,unit,t1,t2,inputs,note\n";
   for (const PeakValue& p : peaks) {
-    o << quote(p.criterion) << ',' << p.element << ',' << FormatRoundTrip(p.value) << ',' << p.unit << ','
-      << (p.has_times ? FormatRoundTrip(p.t1) : "") << ',' << (p.has_times ? FormatRoundTrip(p.t2) : "") << ','
-      << quote(p.inputs) << ',' << quote(p.note) << '\n';
+    o << quote(p.criterion) << ',' << p.element << ',' << FormatRoundTrip(p.value) << ',' << p.unit
+      << ',' << (p.has_times ? FormatRoundTrip(p.t1) : "") << ','
+      << (p.has_times ? FormatRoundTrip(p.t2) : "") << ',' << quote(p.inputs) << ','
+      << quote(p.note) << '\n';
   }
   return o.str();
 }
@@ -310,17 +334,20 @@ std::string FormatPeakText(const std::string& title, const std::vector<PeakValue
   size_t w = 9;
   for (const PeakValue& p : peaks) w = std::max(w, p.criterion.size());
   o << "Manikin peak values: " << title << "\n\n"
-    << std::left << std::setw(static_cast<int>(w) + 2) << "criterion" << std::right << std::setw(14) << "value"
-    << "  " << std::left << std::setw(8) << "unit" << std::right << std::setw(11) << "t1 [s]" << std::setw(11)
-    << "t2 [s]"
+    << std::left << std::setw(static_cast<int>(w) + 2) << "criterion" << std::right << std::setw(14)
+    << "value"
+    << "  " << std::left << std::setw(8) << "unit" << std::right << std::setw(11) << "t1 [s]"
+    << std::setw(11) << "t2 [s]"
     << "  inputs\n";
   for (const PeakValue& p : peaks) {
     std::ostringstream v, t1, t2;
     v << std::setprecision(6) << p.value;
-    if (p.has_times) t1 << std::fixed << std::setprecision(5) << p.t1, t2 << std::fixed << std::setprecision(5) << p.t2;
-    o << std::left << std::setw(static_cast<int>(w) + 2) << p.criterion << std::right << std::setw(14) << v.str()
-      << "  " << std::left << std::setw(8) << p.unit << std::right << std::setw(11) << t1.str() << std::setw(11)
-      << t2.str() << "  " << p.inputs << "\n";
+    if (p.has_times)
+      t1 << std::fixed << std::setprecision(5) << p.t1,
+          t2 << std::fixed << std::setprecision(5) << p.t2;
+    o << std::left << std::setw(static_cast<int>(w) + 2) << p.criterion << std::right
+      << std::setw(14) << v.str() << "  " << std::left << std::setw(8) << p.unit << std::right
+      << std::setw(11) << t1.str() << std::setw(11) << t2.str() << "  " << p.inputs << "\n";
     if (!p.note.empty()) o << std::string(w + 2, ' ') << "  " << p.note << "\n";
   }
   return o.str();
@@ -349,7 +376,8 @@ std::vector<PeakValue> ParsePeakCsv(const std::string& text, const std::string& 
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line_no == 1 && line.rfind("# manikin peak 1", 0) != 0) fail("not a Manikin PEAK file (no '# manikin peak 1' line)");
+    if (line_no == 1 && line.rfind("# manikin peak 1", 0) != 0)
+      fail("not a Manikin PEAK file (no '# manikin peak 1' line)");
     if (line.empty() || line[0] == '#') continue;
     std::vector<std::string> f;
     if (std::string why = SplitCsvCells(line, f); !why.empty()) fail(why);
@@ -374,7 +402,8 @@ size_t SignalTable::Find(const std::string& name) const {
   if (name.size() > 1 && name[0] == '#') {
     char* end = nullptr;
     const long k = std::strtol(name.c_str() + 1, &end, 10);
-    if (*end == '\0' && k >= 1 && static_cast<size_t>(k) <= names.size()) return static_cast<size_t>(k - 1);
+    if (*end == '\0' && k >= 1 && static_cast<size_t>(k) <= names.size())
+      return static_cast<size_t>(k - 1);
   }
   for (size_t i = 0; i < names.size(); ++i) {
     if (names[i] == name) return i;
@@ -385,7 +414,8 @@ size_t SignalTable::Find(const std::string& name) const {
   throw std::invalid_argument(path + ": no column '" + name + "' (columns: " + known + ")");
 }
 
-SignalTable ParseSignalTable(const std::string& text, const std::string& path, const std::string& time_column) {
+SignalTable ParseSignalTable(const std::string& text, const std::string& path,
+                             const std::string& time_column) {
   SignalTable table;
   table.path = path;
   if (text.rfind("# manikin time-history", 0) == 0) {
@@ -399,7 +429,10 @@ SignalTable ParseSignalTable(const std::string& text, const std::string& path, c
     table.time_unit = "s";  // the layout's time column
     table.units_line = 4;   // version, signal, component, unit
     table.columns = h.value->values;
-    if (!time_column.empty()) throw std::invalid_argument(path + ": a Manikin time history has its time in the first column; --time does not apply");
+    if (!time_column.empty())
+      throw std::invalid_argument(
+          path +
+          ": a Manikin time history has its time in the first column; --time does not apply");
     if (table.time.size() < 2) throw std::invalid_argument(path + ": fewer than two data rows");
     return table;
   }
@@ -426,7 +459,8 @@ SignalTable ParseSignalTable(const std::string& text, const std::string& path, c
     for (std::string cell; std::getline(cells_in, cell, delimiter);) {
       cell.erase(0, cell.find_first_not_of(" \t"));
       cell.erase(cell.find_last_not_of(" \t") + 1);
-      if (cell.size() >= 2 && cell.front() == '"' && cell.back() == '"') cell = cell.substr(1, cell.size() - 2);
+      if (cell.size() >= 2 && cell.front() == '"' && cell.back() == '"')
+        cell = cell.substr(1, cell.size() - 2);
       cells.push_back(cell);
     }
     if (!l.empty() && l.back() == delimiter) cells.emplace_back();
@@ -444,11 +478,15 @@ SignalTable ParseSignalTable(const std::string& text, const std::string& path, c
     if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
     if (header.empty()) {
       if (line.find(',') == std::string::npos) {
-        if (line.find(';') != std::string::npos) delimiter = ';';
-        else if (line.find('\t') != std::string::npos) delimiter = '\t';
+        if (line.find(';') != std::string::npos)
+          delimiter = ';';
+        else if (line.find('\t') != std::string::npos)
+          delimiter = '\t';
       }
       header = split(line);
-      if (header.size() < 2) fail("the header names " + std::to_string(header.size()) + " column(s); a time column and at least one signal are needed");
+      if (header.size() < 2)
+        fail("the header names " + std::to_string(header.size()) +
+             " column(s); a time column and at least one signal are needed");
       if (!time_column.empty()) {
         const auto it = std::find(header.begin(), header.end(), time_column);
         if (it == header.end()) fail("no time column '" + time_column + "' in the header");
@@ -461,7 +499,9 @@ SignalTable ParseSignalTable(const std::string& text, const std::string& path, c
     double v = 0;
     if (units_possible && !cells.empty() && !parse(cells[0], v) && table.units.empty()) {
       // A row of units under the header.
-      if (cells.size() != header.size()) fail(std::to_string(cells.size()) + " cells in the units row, the header has " + std::to_string(header.size()));
+      if (cells.size() != header.size())
+        fail(std::to_string(cells.size()) + " cells in the units row, the header has " +
+             std::to_string(header.size()));
       for (size_t i = 0; i < cells.size(); ++i) {
         if (i != time_index) table.units.push_back(cells[i]);
       }
@@ -472,19 +512,22 @@ SignalTable ParseSignalTable(const std::string& text, const std::string& path, c
     }
     units_possible = false;
     if (cells.size() != header.size()) {
-      fail(std::to_string(cells.size()) + " cells, the header has " + std::to_string(header.size()) + " columns");
+      fail(std::to_string(cells.size()) + " cells, the header has " +
+           std::to_string(header.size()) + " columns");
     }
     for (size_t i = 0; i < cells.size(); ++i) {
       if (!parse(cells[i], v)) {
         const bool comma = cells[i].find(',') != std::string::npos;
         fail("column '" + header[i] + "': '" + cells[i] + "' is not a finite number" +
-             (comma ? " (a decimal comma? numbers are read with a decimal point: 0.5, not 0,5)" : ""));
+             (comma ? " (a decimal comma? numbers are read with a decimal point: 0.5, not 0,5)"
+                    : ""));
       }
       all[i].push_back(v);
     }
     const std::vector<double>& t = all[time_index];
     if (t.size() > 1 && !(t.back() > t[t.size() - 2])) {
-      fail("time " + cells[time_index] + " does not follow " + FormatRoundTrip(t[t.size() - 2]) + "; times must increase");
+      fail("time " + cells[time_index] + " does not follow " + FormatRoundTrip(t[t.size() - 2]) +
+           "; times must increase");
     }
   }
   if (header.empty()) throw std::invalid_argument(path + ": no header row");
@@ -510,26 +553,50 @@ struct UnitSpelling {
 // The known spellings of each quantity's units; the first of each factor is the main one
 // (KnownUnits). Accelerations in g use the standard gravity (ISO 80000-3).
 constexpr UnitSpelling kUnitSpellings[] = {
-    {Quantity::kTime, "s", 1.0},          {Quantity::kTime, "sec", 1.0},          {Quantity::kTime, "ms", 1e-3},
-    {Quantity::kTime, "msec", 1e-3},      {Quantity::kAcceleration, "m/s^2", 1.0}, {Quantity::kAcceleration, "m/s2", 1.0},
-    {Quantity::kAcceleration, "m/s\u00b2", 1.0}, {Quantity::kAcceleration, "m/s/s", 1.0},
-    {Quantity::kAcceleration, "g", kStandardGravity}, {Quantity::kAcceleration, "G", kStandardGravity},
-    {Quantity::kAcceleration, "mm/ms^2", 1e3}, {Quantity::kAcceleration, "mm/ms2", 1e3},
-    {Quantity::kAcceleration, "mm/ms\u00b2", 1e3}, {Quantity::kLength, "m", 1.0}, {Quantity::kLength, "mm", 1e-3},
-    {Quantity::kForce, "N", 1.0},         {Quantity::kForce, "kN", 1e3},          {Quantity::kMoment, "N*m", 1.0},
-    {Quantity::kMoment, "Nm", 1.0},       {Quantity::kMoment, "N.m", 1.0},        {Quantity::kMoment, "N\u00b7m", 1.0},
-    {Quantity::kMoment, "N-m", 1.0},      {Quantity::kMoment, "N*mm", 1e-3},      {Quantity::kMoment, "Nmm", 1e-3},
-    {Quantity::kMoment, "N.mm", 1e-3},    {Quantity::kMoment, "N\u00b7mm", 1e-3}, {Quantity::kMoment, "kN*m", 1e3},
-    {Quantity::kMoment, "kNm", 1e3},      {Quantity::kMoment, "kN.m", 1e3},       {Quantity::kMoment, "kN\u00b7m", 1e3},
+    {Quantity::kTime, "s", 1.0},
+    {Quantity::kTime, "sec", 1.0},
+    {Quantity::kTime, "ms", 1e-3},
+    {Quantity::kTime, "msec", 1e-3},
+    {Quantity::kAcceleration, "m/s^2", 1.0},
+    {Quantity::kAcceleration, "m/s2", 1.0},
+    {Quantity::kAcceleration, "m/s\u00b2", 1.0},
+    {Quantity::kAcceleration, "m/s/s", 1.0},
+    {Quantity::kAcceleration, "g", kStandardGravity},
+    {Quantity::kAcceleration, "G", kStandardGravity},
+    {Quantity::kAcceleration, "mm/ms^2", 1e3},
+    {Quantity::kAcceleration, "mm/ms2", 1e3},
+    {Quantity::kAcceleration, "mm/ms\u00b2", 1e3},
+    {Quantity::kLength, "m", 1.0},
+    {Quantity::kLength, "mm", 1e-3},
+    {Quantity::kForce, "N", 1.0},
+    {Quantity::kForce, "kN", 1e3},
+    {Quantity::kMoment, "N*m", 1.0},
+    {Quantity::kMoment, "Nm", 1.0},
+    {Quantity::kMoment, "N.m", 1.0},
+    {Quantity::kMoment, "N\u00b7m", 1.0},
+    {Quantity::kMoment, "N-m", 1.0},
+    {Quantity::kMoment, "N*mm", 1e-3},
+    {Quantity::kMoment, "Nmm", 1e-3},
+    {Quantity::kMoment, "N.mm", 1e-3},
+    {Quantity::kMoment, "N\u00b7mm", 1e-3},
+    {Quantity::kMoment, "kN*m", 1e3},
+    {Quantity::kMoment, "kNm", 1e3},
+    {Quantity::kMoment, "kN.m", 1e3},
+    {Quantity::kMoment, "kN\u00b7m", 1e3},
 };
 
 const char* QuantityName(Quantity q) {
   switch (q) {
-    case Quantity::kTime: return "a time";
-    case Quantity::kAcceleration: return "an acceleration";
-    case Quantity::kLength: return "a length";
-    case Quantity::kForce: return "a force";
-    case Quantity::kMoment: return "a moment";
+    case Quantity::kTime:
+      return "a time";
+    case Quantity::kAcceleration:
+      return "an acceleration";
+    case Quantity::kLength:
+      return "a length";
+    case Quantity::kForce:
+      return "a force";
+    case Quantity::kMoment:
+      return "a moment";
   }
   return "?";
 }
@@ -559,8 +626,8 @@ std::string KnownUnits(Quantity q) {
   return out;
 }
 
-double ColumnUnitFactor(const SignalTable& table, size_t column, Quantity q, const std::string& option,
-                        const std::string& option_unit) {
+double ColumnUnitFactor(const SignalTable& table, size_t column, Quantity q,
+                        const std::string& option, const std::string& option_unit) {
   const bool is_time = column == static_cast<size_t>(-1);
   const std::string& file_unit = is_time ? table.time_unit : table.units.at(column);
   const std::string what = is_time ? "the time column" : "column '" + table.names.at(column) + "'";
@@ -568,20 +635,22 @@ double ColumnUnitFactor(const SignalTable& table, size_t column, Quantity q, con
   if (!option_unit.empty()) {
     option_factor = UnitFactorToSi(q, option_unit);
     if (!option_factor) {
-      throw std::invalid_argument(option + " '" + option_unit + "' is not " + QuantityName(q) + " unit (" +
-                                  KnownUnits(q) + ")");
+      throw std::invalid_argument(option + " '" + option_unit + "' is not " + QuantityName(q) +
+                                  " unit (" + KnownUnits(q) + ")");
     }
   }
   if (file_unit.empty()) return option_factor.value_or(1.0);
   const std::string where = table.path + ":" + std::to_string(table.units_line) + ": ";
   const std::optional<double> file_factor = UnitFactorToSi(q, file_unit);
   if (!file_factor) {
-    throw std::invalid_argument(where + what + ": unit '" + file_unit + "' of the units row is not " +
-                                QuantityName(q) + " unit it knows (" + KnownUnits(q) + ")");
+    throw std::invalid_argument(where + what + ": unit '" + file_unit +
+                                "' of the units row is not " + QuantityName(q) +
+                                " unit it knows (" + KnownUnits(q) + ")");
   }
   if (option_factor && *option_factor != *file_factor) {
-    throw std::invalid_argument(where + option + " " + option_unit + " contradicts the units row, which gives " +
-                                what + " in '" + file_unit + "' (leave " + option + " out, or correct the file)");
+    throw std::invalid_argument(where + option + " " + option_unit +
+                                " contradicts the units row, which gives " + what + " in '" +
+                                file_unit + "' (leave " + option + " out, or correct the file)");
   }
   return *file_factor;
 }
@@ -602,9 +671,10 @@ std::vector<PeakValue> ReadPeakCsv(const std::string& path) {
   return ParsePeakCsv(text.str(), path);
 }
 
-std::string WritePeakFiles(const std::string& text_path, const std::string& csv_path, const std::string& title,
-                           const std::vector<PeakValue>& peaks) {
-  return WriteFilesAtomically({{text_path, FormatPeakText(title, peaks)}, {csv_path, FormatPeakCsv(title, peaks)}});
+std::string WritePeakFiles(const std::string& text_path, const std::string& csv_path,
+                           const std::string& title, const std::vector<PeakValue>& peaks) {
+  return WriteFilesAtomically(
+      {{text_path, FormatPeakText(title, peaks)}, {csv_path, FormatPeakCsv(title, peaks)}});
 }
 
 }  // namespace manikin::sim

@@ -5,7 +5,9 @@ namespace manikin::sim {
 namespace {
 
 // Zeroes the velocities of locked joints, which stay rigid until unlocked.
-void ZeroLocked(const Model& m, const State& s, Eigen::VectorXd& v) { ZeroLockedVelocities(m, s.locked, v); }
+void ZeroLocked(const Model& m, const State& s, Eigen::VectorXd& v) {
+  ZeroLockedVelocities(m, s.locked, v);
+}
 
 // d/dt of a unit quaternion q (w x y z) turning with angular velocity w in its own frame:
 // dq/dt = 1/2 q (x) (0, w).
@@ -33,12 +35,14 @@ Eigen::VectorXd CalcAccelerations(const Model& m, const State& s, Kinematics& ki
   return ForwardDynamics(m, s, kin, Eigen::VectorXd::Zero(m.nv), f_ext);
 }
 
-Eigen::VectorXd PositionDerivative(const Model& m, const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+Eigen::VectorXd PositionDerivative(const Model& m, const Eigen::VectorXd& q,
+                                   const Eigen::VectorXd& v) {
   Eigen::VectorXd qd = Eigen::VectorXd::Zero(m.nq);
   for (LinkIndex i = 0; i < m.nlink(); ++i) {
     const int iq = m.link_q[i], iv = m.link_v[i];
     switch (m.link_primitive[i]) {
-      case Primitive::kFixed: break;
+      case Primitive::kFixed:
+        break;
       case Primitive::kSpherical:
         qd.segment<4>(iq) = QuaternionRate(q.data() + iq, v.segment<3>(iv));
         break;
@@ -49,7 +53,8 @@ Eigen::VectorXd PositionDerivative(const Model& m, const Eigen::VectorXd& q, con
         qd.segment<4>(iq + 3) = QuaternionRate(q.data() + iq + 3, v.segment<3>(iv));
         break;
       }
-      default: qd[iq] = v[iv];
+      default:
+        qd[iq] = v[iv];
     }
   }
   return qd;
@@ -64,15 +69,19 @@ void IntegratePositions(const Model& m, const Eigen::VectorXd& v, double dt, Eig
       q.segment<4>(at) << Q.w(), Q.x(), Q.y(), Q.z();
     };
     switch (m.link_primitive[i]) {
-      case Primitive::kFixed: break;
-      case Primitive::kSpherical: turn(iq, v.segment<3>(iv)); break;
+      case Primitive::kFixed:
+        break;
+      case Primitive::kSpherical:
+        turn(iq, v.segment<3>(iv));
+        break;
       case Primitive::kFree: {
         const Eigen::Quaterniond Q(q[iq + 3], q[iq + 4], q[iq + 5], q[iq + 6]);
         q.segment<3>(iq) += dt * (Q.normalized().toRotationMatrix() * v.segment<3>(iv + 3));
         turn(iq + 3, v.segment<3>(iv));
         break;
       }
-      default: q[iq] += dt * v[iv];
+      default:
+        q[iq] += dt * v[iv];
     }
   }
 }
@@ -96,8 +105,8 @@ void StepEuler(const Model& m, State& s, double dt, Kinematics& kin) {
 
 void StepRungeKutta4(const Model& m, State& s, double dt, Kinematics& kin) {
   const State s0 = s;
-  auto stage = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t, Eigen::VectorXd& dq,
-                   Eigen::VectorXd& dv) {
+  auto stage = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t,
+                   Eigen::VectorXd& dq, Eigen::VectorXd& dv) {
     State x = s0;
     x.q = q;
     NormalizeQuaternions(m, x.q);

@@ -23,7 +23,8 @@ Eigen::Matrix3d QuaternionMatrix(const double* q) {
 
 // Visits the primitives of joint j with the indices of the degrees of freedom they carry:
 // f(link, dof index of each of the primitive's coordinates (translations first for free)).
-std::array<int, 6> PrimitiveDofs(const Model& m, LinkIndex l, const std::vector<std::string>& names, int& rot);
+std::array<int, 6> PrimitiveDofs(const Model& m, LinkIndex l, const std::vector<std::string>& names,
+                                 int& rot);
 
 template <typename F>
 void ForEachPrimitive(const Model& m, JointIndex j, const std::vector<std::string>& names, F&& f) {
@@ -37,25 +38,35 @@ void ForEachPrimitive(const Model& m, JointIndex j, const std::vector<std::strin
 
 // The degree of freedom (index into `names`) of each coordinate of link l's primitive;
 // `rot` counts the joint's rotations so far (a universal joint's second axis is R2).
-std::array<int, 6> PrimitiveDofs(const Model& m, LinkIndex l, const std::vector<std::string>& names, int& rot) {
-    std::array<int, 6> dof = {-1, -1, -1, -1, -1, -1};
-    switch (m.link_primitive[l]) {
-      case Primitive::kFixed: break;
-      case Primitive::kRevoluteX:
-      case Primitive::kRevoluteY:
-      case Primitive::kRevoluteZ: dof[0] = IndexOf(names, kRotation[std::min(rot++, 2)]); break;
-      case Primitive::kPrismaticX: dof[0] = IndexOf(names, "D1"); break;
-      case Primitive::kPrismaticY: dof[0] = IndexOf(names, "D2"); break;
-      case Primitive::kPrismaticZ: dof[0] = IndexOf(names, "D3"); break;
-      case Primitive::kSpherical:
-        for (int a = 0; a < 3; ++a) dof[a] = IndexOf(names, kRotation[a]);
-        break;
-      case Primitive::kFree:
-        for (int a = 0; a < 3; ++a) dof[a] = IndexOf(names, kTranslation[a]);
-        for (int a = 0; a < 3; ++a) dof[3 + a] = IndexOf(names, kRotation[a]);
-        break;
-    }
-    return dof;
+std::array<int, 6> PrimitiveDofs(const Model& m, LinkIndex l, const std::vector<std::string>& names,
+                                 int& rot) {
+  std::array<int, 6> dof = {-1, -1, -1, -1, -1, -1};
+  switch (m.link_primitive[l]) {
+    case Primitive::kFixed:
+      break;
+    case Primitive::kRevoluteX:
+    case Primitive::kRevoluteY:
+    case Primitive::kRevoluteZ:
+      dof[0] = IndexOf(names, kRotation[std::min(rot++, 2)]);
+      break;
+    case Primitive::kPrismaticX:
+      dof[0] = IndexOf(names, "D1");
+      break;
+    case Primitive::kPrismaticY:
+      dof[0] = IndexOf(names, "D2");
+      break;
+    case Primitive::kPrismaticZ:
+      dof[0] = IndexOf(names, "D3");
+      break;
+    case Primitive::kSpherical:
+      for (int a = 0; a < 3; ++a) dof[a] = IndexOf(names, kRotation[a]);
+      break;
+    case Primitive::kFree:
+      for (int a = 0; a < 3; ++a) dof[a] = IndexOf(names, kTranslation[a]);
+      for (int a = 0; a < 3; ++a) dof[3 + a] = IndexOf(names, kRotation[a]);
+      break;
+  }
+  return dof;
 }
 
 // The number of degrees of freedom of joint j.
@@ -68,14 +79,16 @@ const std::vector<std::string> kNoNames;
 
 // The names are needed only for a model without its layout.
 const std::vector<std::string>& NamesIfNeeded(const Model& m, JointIndex j) {
-  return m.link_dof.size() == static_cast<size_t>(m.nlink()) ? kNoNames : JointDofNames(m.joint_type[j]);
+  return m.link_dof.size() == static_cast<size_t>(m.nlink()) ? kNoNames
+                                                             : JointDofNames(m.joint_type[j]);
 }
 
 }  // namespace
 
 const std::vector<std::string>& JointDofNames(const std::string& type) {
-  static const std::vector<std::string> kFree = {"D1", "D2", "D3", "R1", "R2", "R3"}, kSphe = {"R1", "R2", "R3"},
-                                        kRevo = {"R1"}, kUniv = {"R1", "R2"}, kTran = {"D1"}, kCyli = {"D1", "R1"},
+  static const std::vector<std::string> kFree = {"D1", "D2", "D3", "R1", "R2", "R3"},
+                                        kSphe = {"R1", "R2", "R3"}, kRevo = {"R1"},
+                                        kUniv = {"R1", "R2"}, kTran = {"D1"}, kCyli = {"D1", "R1"},
                                         kUnivTran = {"R1", "R2", "D1"}, kNone = {};
   if (type == "JOINT.FREE" || type == "JOINT.FREE_ROT_DISP") return kFree;
   if (type == "JOINT.SPHE") return kSphe;
@@ -116,7 +129,8 @@ Eigen::Matrix3d CardanRateMatrix(const Eigen::Vector3d& phi) {
 namespace {
 
 // CardanLoadMap from the sines and cosines of phi1 and phi2.
-bool CardanLoadMapOf(double c1, double s1, double c2, double s2, double min_det, Eigen::Matrix3d& E_inv_T) {
+bool CardanLoadMapOf(double c1, double s1, double c2, double s2, double min_det,
+                     Eigen::Matrix3d& E_inv_T) {
   // The columns of E^-T are the dual basis of E's columns (CardanRateMatrix), in closed
   // form: (e1 x e2, e2 x e0, e0 x e1) / det with det = cos(phi2).
   double det = c2;
@@ -132,17 +146,20 @@ bool CardanLoadMapOf(double c1, double s1, double c2, double s2, double min_det,
 }  // namespace
 
 bool CardanLoadMap(const Eigen::Vector3d& phi, double min_det, Eigen::Matrix3d& E_inv_T) {
-  return CardanLoadMapOf(std::cos(phi[0]), std::sin(phi[0]), std::cos(phi[1]), std::sin(phi[1]), min_det, E_inv_T);
+  return CardanLoadMapOf(std::cos(phi[0]), std::sin(phi[0]), std::cos(phi[1]), std::sin(phi[1]),
+                         min_det, E_inv_T);
 }
 
-bool CardanAnglesAndLoadMap(const Eigen::Matrix3d& R, double min_det, Eigen::Vector3d& phi, Eigen::Matrix3d& E_inv_T) {
+bool CardanAnglesAndLoadMap(const Eigen::Matrix3d& R, double min_det, Eigen::Vector3d& phi,
+                            Eigen::Matrix3d& E_inv_T) {
   const std::array<double, 3> a = SuccessiveAngles(R, {0, 1, 2});
   phi = Eigen::Vector3d(a[0], a[1], a[2]);
   // R = Rx(phi1) Ry(phi2) Rz(phi3): R02 = s2, R12 = -s1 c2, R22 = c1 c2, so away from the
   // singularity the sines and cosines come from R without evaluating them.
   const double c2 = std::hypot(R(1, 2), R(2, 2));
   if (c2 < 1e-6) return CardanLoadMap(phi, min_det, E_inv_T);
-  return CardanLoadMapOf(R(2, 2) / c2, -R(1, 2) / c2, c2, std::clamp(R(0, 2), -1.0, 1.0), min_det, E_inv_T);
+  return CardanLoadMapOf(R(2, 2) / c2, -R(1, 2) / c2, c2, std::clamp(R(0, 2), -1.0, 1.0), min_det,
+                         E_inv_T);
 }
 
 namespace {
@@ -150,8 +167,8 @@ namespace {
 // The successive x-y-z angles of a spherical or free primitive's rotation (quaternion at
 // q_rot), their rates for the primitive's angular velocity omega (child axes) and the map.
 struct BallAngles {
-  Eigen::Matrix3d R;                   // the primitive's rotation
-  Eigen::Vector3d w;                   // angular velocity in the input frame
+  Eigen::Matrix3d R;  // the primitive's rotation
+  Eigen::Vector3d w;  // angular velocity in the input frame
   Eigen::Vector3d phi, phi_dot;
   Eigen::Matrix3d E_inv_T;
 };
@@ -225,11 +242,13 @@ void CalcJointDofAccelerations(const Model& m, const Eigen::VectorXd& q, const E
     const Eigen::Vector3d w_dot = R * omega_dot;
     // w = E(phi) phi_dot, so phi_ddot = E^-1 (dw/dt - dE/dt phi_dot); E's first column is
     // constant, the others are (0, c1, s1) and (s2, -s1 c2, c1 c2) (CardanRateMatrix).
-    const double c1 = std::cos(phi[0]), s1 = std::sin(phi[0]), c2 = std::cos(phi[1]), s2 = std::sin(phi[1]);
+    const double c1 = std::cos(phi[0]), s1 = std::sin(phi[0]), c2 = std::cos(phi[1]),
+                 s2 = std::sin(phi[1]);
     const Eigen::Vector3d e1_dot = phi_dot[0] * Eigen::Vector3d(0, -s1, c1);
     const Eigen::Vector3d e2_dot(c2 * phi_dot[1], -c1 * c2 * phi_dot[0] + s1 * s2 * phi_dot[1],
                                  -s1 * c2 * phi_dot[0] - c1 * s2 * phi_dot[1]);
-    const Eigen::Vector3d phi_ddot = b.E_inv_T.transpose() * (w_dot - e1_dot * phi_dot[1] - e2_dot * phi_dot[2]);
+    const Eigen::Vector3d phi_ddot =
+        b.E_inv_T.transpose() * (w_dot - e1_dot * phi_dot[1] - e2_dot * phi_dot[2]);
     const int r0 = free ? 3 : 0;
     for (int k = 0; k < 3; ++k) set(dof[r0 + k], phi_ddot[k]);
     if (free) {

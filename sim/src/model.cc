@@ -8,19 +8,27 @@ namespace manikin::sim {
 
 int PrimitiveNq(Primitive p) {
   switch (p) {
-    case Primitive::kFixed: return 0;
-    case Primitive::kSpherical: return 4;
-    case Primitive::kFree: return 7;
-    default: return 1;
+    case Primitive::kFixed:
+      return 0;
+    case Primitive::kSpherical:
+      return 4;
+    case Primitive::kFree:
+      return 7;
+    default:
+      return 1;
   }
 }
 
 int PrimitiveNv(Primitive p) {
   switch (p) {
-    case Primitive::kFixed: return 0;
-    case Primitive::kSpherical: return 3;
-    case Primitive::kFree: return 6;
-    default: return 1;
+    case Primitive::kFixed:
+      return 0;
+    case Primitive::kSpherical:
+      return 3;
+    case Primitive::kFree:
+      return 6;
+    default:
+      return 1;
   }
 }
 
@@ -28,15 +36,32 @@ MotionSubspace PrimitiveSubspace(Primitive p) {
   MotionSubspace S;
   S.setZero(6, PrimitiveNv(p));
   switch (p) {
-    case Primitive::kFixed: break;
-    case Primitive::kRevoluteX: S(0, 0) = 1; break;
-    case Primitive::kRevoluteY: S(1, 0) = 1; break;
-    case Primitive::kRevoluteZ: S(2, 0) = 1; break;
-    case Primitive::kPrismaticX: S(3, 0) = 1; break;
-    case Primitive::kPrismaticY: S(4, 0) = 1; break;
-    case Primitive::kPrismaticZ: S(5, 0) = 1; break;
-    case Primitive::kSpherical: S.topRows<3>().setIdentity(); break;
-    case Primitive::kFree: S.setIdentity(); break;
+    case Primitive::kFixed:
+      break;
+    case Primitive::kRevoluteX:
+      S(0, 0) = 1;
+      break;
+    case Primitive::kRevoluteY:
+      S(1, 0) = 1;
+      break;
+    case Primitive::kRevoluteZ:
+      S(2, 0) = 1;
+      break;
+    case Primitive::kPrismaticX:
+      S(3, 0) = 1;
+      break;
+    case Primitive::kPrismaticY:
+      S(4, 0) = 1;
+      break;
+    case Primitive::kPrismaticZ:
+      S(5, 0) = 1;
+      break;
+    case Primitive::kSpherical:
+      S.topRows<3>().setIdentity();
+      break;
+    case Primitive::kFree:
+      S.setIdentity();
+      break;
   }
   return S;
 }
@@ -60,9 +85,11 @@ LinkIndex Model::AddLink(LinkIndex parent, Primitive p, const SpatialTransform& 
   return nlink() - 1;
 }
 
-BodyIndex Model::AddBody(const std::string& name, LinkIndex link, const SpatialTransform& X_body_link,
-                         double mass, const Eigen::Vector3d& com_B, const Eigen::Matrix3d& I_com_B) {
-  if (link < 0 || link >= nlink()) throw std::invalid_argument("Model::AddBody: no link " + std::to_string(link));
+BodyIndex Model::AddBody(const std::string& name, LinkIndex link,
+                         const SpatialTransform& X_body_link, double mass,
+                         const Eigen::Vector3d& com_B, const Eigen::Matrix3d& I_com_B) {
+  if (link < 0 || link >= nlink())
+    throw std::invalid_argument("Model::AddBody: no link " + std::to_string(link));
   // Inertia in the link frame: X_body_link maps link coordinates to body coordinates.
   const Matrix6d I_B = SpatialInertia(mass, com_B, I_com_B);
   link_inertia[link] += X_body_link.InertiaToParent(I_B);

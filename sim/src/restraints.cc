@@ -31,15 +31,16 @@ FrameMotion CalcFrameMotion(const Kinematics& kin, const AttachedFrame& f) {
   return m;
 }
 
-void ApplyForce(const Kinematics& kin, LinkIndex link, const Eigen::Vector3d& p_W, const Eigen::Vector3d& F_W,
-                std::vector<Vector6d>& f_ext) {
+void ApplyForce(const Kinematics& kin, LinkIndex link, const Eigen::Vector3d& p_W,
+                const Eigen::Vector3d& F_W, std::vector<Vector6d>& f_ext) {
   if (link == kWorld) return;
   Vector6d f_W;
   f_W << p_W.cross(F_W), F_W;
   f_ext[link] += kin.X_link_world[link].Force(f_W);
 }
 
-void ApplyTorque(const Kinematics& kin, LinkIndex link, const Eigen::Vector3d& tau_W, std::vector<Vector6d>& f_ext) {
+void ApplyTorque(const Kinematics& kin, LinkIndex link, const Eigen::Vector3d& tau_W,
+                 std::vector<Vector6d>& f_ext) {
   if (link == kWorld) return;
   f_ext[link].head<3>() += kin.X_link_world[link].E * tau_W;
 }
@@ -77,7 +78,8 @@ Relative CalcRelative(const Kinematics& kin, const Restraint& r) {
 
 }  // namespace
 
-void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin, ElementLoads& loads) {
+void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin,
+                        ElementLoads& loads) {
   loads.restraint.resize(m.restraints.size());
   // The coordinates the components read, their rates and loads; reused across restraints.
   std::vector<double> x, xd, Q;
@@ -97,7 +99,9 @@ void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin, E
     FrameMotion kelvin_a, kelvin_b;
     double bend_scale = 1.0;
     switch (r.kind) {
-      case RestraintKind::kJoint: CalcJointDofs(m, s.q, s.v, r.joint, x, &xd); break;
+      case RestraintKind::kJoint:
+        CalcJointDofs(m, s.q, s.v, r.joint, x, &xd);
+        break;
       case RestraintKind::kCardan:
       case RestraintKind::kSixDof:
       case RestraintKind::kPoint:
@@ -128,8 +132,10 @@ void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin, E
         const Eigen::Vector3d c = z1.cross(z2_W);
         const double sin_b = c.norm();
         const double bend = std::atan2(sin_b, z1.dot(z2_W));
-        if (sin_b > 1e-12) bend_axis_W = c / sin_b;
-        else bend_axis_W = rel.m1.R_WF.col(0);
+        if (sin_b > 1e-12)
+          bend_axis_W = c / sin_b;
+        else
+          bend_axis_W = rel.m1.R_WF.col(0);
         const Eigen::Vector3d w_rel_W = rel.m2.w_WF_W - rel.m1.w_WF_W;
         // Bending direction: where z2 tilts to, in frame-1 axes.
         const Eigen::Vector3d z2_1 = rel.m1.R_WF.transpose() * z2_W;
@@ -170,7 +176,8 @@ void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin, E
         l.elastic *= bend_scale;
       }
       if (!s.restraint_scale_rotational.empty()) {
-        const double k = c.rotational ? s.restraint_scale_rotational[ri] : s.restraint_scale_translational[ri];
+        const double k =
+            c.rotational ? s.restraint_scale_rotational[ri] : s.restraint_scale_translational[ri];
         l.total += (k - 1.0) * l.elastic;
         l.elastic *= k;
       }
@@ -193,8 +200,12 @@ void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin, E
       couple(rel.m1.R_WF * (cardan_map * Qr));
     };
     switch (r.kind) {
-      case RestraintKind::kJoint: AddJointDofLoads(m, s.q, r.joint, Q.data(), loads.tau); break;
-      case RestraintKind::kCardan: cardan_couple(0); break;
+      case RestraintKind::kJoint:
+        AddJointDofLoads(m, s.q, r.joint, Q.data(), loads.tau);
+        break;
+      case RestraintKind::kCardan:
+        cardan_couple(0);
+        break;
       case RestraintKind::kSixDof:
       case RestraintKind::kPoint: {
         const Eigen::Vector3d F_W = rel.m1.R_WF * Eigen::Vector3d(Q[0], Q[1], Q[2]);
@@ -204,7 +215,9 @@ void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin, E
         if (r.kind == RestraintKind::kSixDof) cardan_couple(3);
         break;
       }
-      case RestraintKind::kFlexTors: couple(Q[0] * bend_axis_W + Q[1] * z2_W); break;
+      case RestraintKind::kFlexTors:
+        couple(Q[0] * bend_axis_W + Q[1] * z2_W);
+        break;
       case RestraintKind::kKelvin:
         ApplyForce(kin, l2, kelvin_b.p_WoFo_W, Q[0] * kelvin_u_W, loads.f_ext);
         ApplyForce(kin, l1, kelvin_a.p_WoFo_W, -Q[0] * kelvin_u_W, loads.f_ext);

@@ -9,9 +9,9 @@
 #include <fstream>
 #include <iomanip>
 #include <map>
-#include <tuple>
 #include <ostream>
 #include <sstream>
+#include <tuple>
 
 #include "manikin/core/deck_writer.h"
 #include "manikin/core/kinematics_file.h"
@@ -52,7 +52,9 @@ KinematicsPose Pose(const SpatialTransform& X_BW) {
   return p;
 }
 
-KinematicsPose Pose(const Eigen::Matrix3d& R, const Eigen::Vector3d& p) { return Pose(SpatialTransform::FromPose(R, p)); }
+KinematicsPose Pose(const Eigen::Matrix3d& R, const Eigen::Vector3d& p) {
+  return Pose(SpatialTransform::FromPose(R, p));
+}
 
 KinematicsGeometry Geometry(const Model& m) {
   KinematicsGeometry g;
@@ -61,12 +63,16 @@ KinematicsGeometry Geometry(const Model& m) {
     const int body = s.frame.body;
     switch (s.kind) {
       case SurfaceKind::kEllipsoid:
-        g.ellipsoids.push_back({s.path, body, Pose(s.R_BS, s.p_BS), {s.semi_axes.x(), s.semi_axes.y(), s.semi_axes.z()},
+        g.ellipsoids.push_back({s.path,
+                                body,
+                                Pose(s.R_BS, s.p_BS),
+                                {s.semi_axes.x(), s.semi_axes.y(), s.semi_axes.z()},
                                 s.degree});
         break;
       case SurfaceKind::kPlane: {
         KinematicsPlane p{s.path, body, {}};
-        for (int k = 0; k < 3; ++k) p.points[k] = {s.points_B[k].x(), s.points_B[k].y(), s.points_B[k].z()};
+        for (int k = 0; k < 3; ++k)
+          p.points[k] = {s.points_B[k].x(), s.points_B[k].y(), s.points_B[k].z()};
         g.planes.push_back(p);
         break;
       }
@@ -97,7 +103,8 @@ class Recording {
     files_.resize(m.output_files.size());
     for (size_t i = 0; i < m.output_files.size(); ++i) {
       const auto& ch = m.output_files[i].channels;
-      const bool filtered = std::any_of(ch.begin(), ch.end(), [](const Channel& c) { return c.cfc > 0; });
+      const bool filtered =
+          std::any_of(ch.begin(), ch.end(), [](const Channel& c) { return c.cfc > 0; });
       if (!filtered) continue;
       files_[i].kept = true;
       files_[i].raw.resize(ch.size());
@@ -112,7 +119,8 @@ class Recording {
         slot_[j].emplace_back();
         for (const Channel& c : input) {
           extended_ |= c.extended;
-          const auto key = std::make_tuple(static_cast<int>(c.source), c.index, c.component, c.sub, c.extended);
+          const auto key =
+              std::make_tuple(static_cast<int>(c.source), c.index, c.component, c.sub, c.extended);
           auto it = slot_of.find(key);
           if (it == slot_of.end()) {
             it = slot_of.emplace(key, slots_.size()).first;
@@ -126,7 +134,8 @@ class Recording {
 
   bool has_extended() const { return extended_; }
   bool has_work() const {
-    return !m_.injuries.empty() || std::any_of(files_.begin(), files_.end(), [](const FileSamples& f) { return f.kept; });
+    return !m_.injuries.empty() ||
+           std::any_of(files_.begin(), files_.end(), [](const FileSamples& f) { return f.kept; });
   }
 
   void BeginOutputRow(double t) {
@@ -180,7 +189,8 @@ class Recording {
         continue;
       }
       // Written whole under a temporary name and renamed over the raw file.
-      if (std::string err = WriteTimeHistory(path(spec.file_name()), h); !err.empty() && failure.empty()) {
+      if (std::string err = WriteTimeHistory(path(spec.file_name()), h);
+          !err.empty() && failure.empty()) {
         failure = "cannot write the filtered " + spec.file_name() + ": " + err;
       }
     }
@@ -196,8 +206,11 @@ class Recording {
         std::vector<InjurySignal> signals;
         for (size_t k = 0; k < inj.inputs.size(); ++k) {
           const std::vector<Channel>& ch = inj.inputs[k];
-          InjurySignal sig{inj.input_names[k], ch.front().column.filter, ch.front().column.unit,
-                           ch.front().extended ? step_time_ : out_time_, {}};
+          InjurySignal sig{inj.input_names[k],
+                           ch.front().column.filter,
+                           ch.front().column.unit,
+                           ch.front().extended ? step_time_ : out_time_,
+                           {}};
           std::vector<std::vector<double>> raw;
           for (size_t slot : slot_[j][k]) raw.push_back(slots_[slot].samples);
           sig.channels = FilterChannels(ch, raw, sig.time, options);
@@ -206,8 +219,9 @@ class Recording {
         InjuryOutcome o = EvaluateInjury(inj, signals);
         for (size_t c = 0; c < o.columns.size(); ++c) {
           injury_file.columns.push_back(o.columns[c]);
-          injury_file.values.push_back(o.time == out_time_ ? std::move(o.histories[c])
-                                                           : Resample(o.time, o.histories[c], out_time_));
+          injury_file.values.push_back(o.time == out_time_
+                                           ? std::move(o.histories[c])
+                                           : Resample(o.time, o.histories[c], out_time_));
         }
         // The log names the criteria; the load-cell peaks are many and stay in the files.
         if (inj.kind != InjuryKind::kLoadCell) {
@@ -215,33 +229,41 @@ class Recording {
           line << std::setprecision(6) << "injury: " << o.peak.criterion << " = " << o.peak.value
                << (o.peak.unit == "-" ? "" : " " + o.peak.unit);
           if (o.peak.has_times && o.peak.t1 == o.peak.t2) line << " at t = " << o.peak.t1 << " s";
-          if (o.peak.has_times && o.peak.t1 != o.peak.t2) line << " over t = " << o.peak.t1 << " .. " << o.peak.t2 << " s";
+          if (o.peak.has_times && o.peak.t1 != o.peak.t2)
+            line << " over t = " << o.peak.t1 << " .. " << o.peak.t2 << " s";
           log.push_back(line.str());
         } else {
           ++load_cells;
         }
         peaks.push_back(std::move(o.peak));
       } catch (const std::invalid_argument& e) {
-        PeakValue p{.criterion = inj.name, .element = inj.element, .value = std::nan(""), .has_times = false};
+        PeakValue p{.criterion = inj.name,
+                    .element = inj.element,
+                    .value = std::nan(""),
+                    .has_times = false};
         p.note = std::string("not evaluated: ") + e.what();
         log.push_back("warning: " + FormatLoc(inj.loc) + ": " + p.note);
         peaks.push_back(std::move(p));
       }
     }
     if (load_cells > 0) {
-      log.push_back("injury: " + std::to_string(load_cells) + " load-cell peaks in " + base + ".peak, their signals in " +
-                    base + ".injury.csv");
+      log.push_back("injury: " + std::to_string(load_cells) + " load-cell peaks in " + base +
+                    ".peak, their signals in " + base + ".injury.csv");
     }
-    const std::string title = base + ", " + std::to_string(out_time_.size()) + " output times" +
-                              (out_time_.empty() ? "" : " to t = " + FormatRoundTrip(out_time_.back()) + " s");
-    if (std::string err = WritePeakFiles(path(base + ".peak"), path(base + ".peak.csv"), title, peaks); !err.empty()) {
+    const std::string title =
+        base + ", " + std::to_string(out_time_.size()) + " output times" +
+        (out_time_.empty() ? "" : " to t = " + FormatRoundTrip(out_time_.back()) + " s");
+    if (std::string err =
+            WritePeakFiles(path(base + ".peak"), path(base + ".peak.csv"), title, peaks);
+        !err.empty()) {
       if (failure.empty()) failure = err;
     } else {
       files.push_back(base + ".peak");
       files.push_back(base + ".peak.csv");
     }
     if (!injury_file.columns.empty() && !out_time_.empty()) {
-      if (std::string err = WriteTimeHistory(path(base + ".injury.csv"), injury_file); !err.empty()) {
+      if (std::string err = WriteTimeHistory(path(base + ".injury.csv"), injury_file);
+          !err.empty()) {
         if (failure.empty()) failure = err;
       } else {
         files.push_back(base + ".injury.csv");
@@ -258,7 +280,8 @@ class Recording {
   };
 
   // A file's channels filtered, each on its own grid, and brought to the output times.
-  std::vector<std::vector<double>> Filtered(const std::vector<Channel>& ch, const std::vector<std::vector<double>>& raw,
+  std::vector<std::vector<double>> Filtered(const std::vector<Channel>& ch,
+                                            const std::vector<std::vector<double>>& raw,
                                             const std::vector<std::vector<double>>& step,
                                             const CfcFilterOptions& options) const {
     std::vector<Channel> at_out, at_step;
@@ -317,7 +340,8 @@ double IntegralFromZero(const PiecewiseLinear& f, double d) {
   }
   std::sort(x.begin(), x.end());
   double sum = 0.0;
-  for (size_t i = 1; i < x.size(); ++i) sum += 0.5 * (f.Evaluate(x[i - 1]) + f.Evaluate(x[i])) * (x[i] - x[i - 1]);
+  for (size_t i = 1; i < x.size(); ++i)
+    sum += 0.5 * (f.Evaluate(x[i - 1]) + f.Evaluate(x[i])) * (x[i] - x[i - 1]);
   return d < 0.0 ? -sum : sum;
 }
 
@@ -341,19 +365,24 @@ double CalcStoredEnergy(const Model& m, const Data& d, const std::vector<PairDis
   for (const PairDistance& p : pairs) {
     const ContactPair& cp = m.contact_pairs[p.pair];
     if (p.proximity != PairProximity::kTouching || m.contacts[cp.contact].correct_initial) continue;
-    if (cp.characteristic.load_function) u += IntegralFromZero(*cp.characteristic.load_function, -p.distance);
+    if (cp.characteristic.load_function)
+      u += IntegralFromZero(*cp.characteristic.load_function, -p.distance);
   }
   return u;
 }
 
 const char* ProximityName(const Model& m, const PairDistance& p) {
   switch (p.proximity) {
-    case PairProximity::kApart: return "apart";
+    case PairProximity::kApart:
+      return "apart";
     case PairProximity::kTouching:
       return m.contacts[m.contact_pairs[p.pair].contact].correct_initial ? "corrected" : "touching";
-    case PairProximity::kBehind: return "behind";
-    case PairProximity::kOutside: return "outside";
-    case PairProximity::kFar: return "far";
+    case PairProximity::kBehind:
+      return "behind";
+    case PairProximity::kOutside:
+      return "outside";
+    case PairProximity::kFar:
+      return "far";
   }
   return "";
 }
@@ -364,12 +393,11 @@ std::string SurfaceBody(const Model& m, int sf) {
   return b < 0 ? std::string("REF_SPACE") : m.body_path[b];
 }
 
-
 // "'Ball_ell' (body 'Ball', deck.xml:10)"
 std::string DescribeSurface(const Model& m, int sf) {
   const Surface& s = m.surfaces[sf];
-  const std::string body =
-      s.frame.body < 0 ? std::string("the reference space") : "body '" + m.body_name[s.frame.body] + "'";
+  const std::string body = s.frame.body < 0 ? std::string("the reference space")
+                                            : "body '" + m.body_name[s.frame.body] + "'";
   return "'" + s.name + "' (" + body + ", " + FormatLoc(s.loc) + ")";
 }
 
@@ -377,7 +405,8 @@ std::string DescribeSurface(const Model& m, int sf) {
 std::string FormatContactInit(const Model& m, const std::vector<PairDistance>& pairs) {
   std::ostringstream o;
   o << "# manikin contact-init 1\n"
-    << "# " << m.run_name << ", " << pairs.size() << (pairs.size() == 1 ? " contact pair" : " contact pairs")
+    << "# " << m.run_name << ", " << pairs.size()
+    << (pairs.size() == 1 ? " contact pair" : " contact pairs")
     << " at t = " << FormatRoundTrip(m.time_start) << " s\n"
     << "contact,master,master_body,slave,slave_body,state,distance,thinner,thickness,fraction\n";
   std::string row;
@@ -408,13 +437,15 @@ Diagnostic InitialPenetrationWarning(const Model& m, const PairDistance& p) {
   const int master = cp.master(), slave = cp.slave();
   const Surface& plane = m.surfaces[cp.surface_b];
   std::ostringstream o;
-  o << std::setprecision(4) << "contact '" << ct.name << "': master " << DescribeSurface(m, master) << " and slave "
-    << DescribeSurface(m, slave) << " start " << -1e3 * p.distance << " mm deep in each other, " << 100.0 * p.fraction
-    << " % of the thinner surface '" << m.surfaces[p.thinner].name << "' (" << 1e3 * p.thickness
-    << " mm; warned above " << 100.0 * kInitialPenetrationWarningFraction << " %)";
+  o << std::setprecision(4) << "contact '" << ct.name << "': master " << DescribeSurface(m, master)
+    << " and slave " << DescribeSurface(m, slave) << " start " << -1e3 * p.distance
+    << " mm deep in each other, " << 100.0 * p.fraction << " % of the thinner surface '"
+    << m.surfaces[p.thinner].name << "' (" << 1e3 * p.thickness << " mm; warned above "
+    << 100.0 * kInitialPenetrationWarningFraction << " %)";
   if (p.proximity == PairProximity::kBehind) {
     o << "; the centre of '" << m.surfaces[cp.surface_a].name << "' is behind plane '" << plane.name
-      << "', which pushes only towards its normal and will push it out the far side: is the plane's normal reversed? "
+      << "', which pushes only towards its normal and will push it out the far side: is the "
+         "plane's normal reversed? "
          "swap POINT_2 and POINT_3";
   } else if (plane.kind == SurfaceKind::kPlane) {
     o << "; check the initial position against plane '" << plane.name << "'";
@@ -427,12 +458,13 @@ Diagnostic InitialPenetrationWarning(const Model& m, const PairDistance& p) {
 // The log's lines on the initial contacts: a summary (the pairs at or below contact, the
 // deepest, the nearest apart), each pair at or below contact, and a warning for each pair
 // that starts too deep (also added to `warnings`).
-std::string DescribeInitialContacts(const Model& m, const std::vector<PairDistance>& pairs, const std::string& csv,
-                                    std::vector<Diagnostic>& warnings) {
+std::string DescribeInitialContacts(const Model& m, const std::vector<PairDistance>& pairs,
+                                    const std::string& csv, std::vector<Diagnostic>& warnings) {
   auto pair_text = [&](const PairDistance& p) {
     const ContactPair& cp = m.contact_pairs[p.pair];
     const int master = cp.master(), slave = cp.slave();
-    return m.surfaces[master].path + " - " + m.surfaces[slave].path + " (" + m.contacts[cp.contact].name + ")";
+    return m.surfaces[master].path + " - " + m.surfaces[slave].path + " (" +
+           m.contacts[cp.contact].name + ")";
   };
   // Outside a plane's boundary or beyond the query's reach, the distance is a lower bound.
   auto in_reach = [](const PairDistance& p) {
@@ -442,28 +474,31 @@ std::string DescribeInitialContacts(const Model& m, const std::vector<PairDistan
   const PairDistance *deepest = nullptr, *nearest = nullptr;
   std::ostringstream lines;
   for (const PairDistance& p : pairs) {
-    const bool forgiven =
-        p.proximity == PairProximity::kTouching && m.contacts[m.contact_pairs[p.pair].contact].correct_initial;
-    if (p.proximity == PairProximity::kApart && p.distance > 0.0 && (!nearest || p.distance < nearest->distance)) {
+    const bool forgiven = p.proximity == PairProximity::kTouching &&
+                          m.contacts[m.contact_pairs[p.pair].contact].correct_initial;
+    if (p.proximity == PairProximity::kApart && p.distance > 0.0 &&
+        (!nearest || p.distance < nearest->distance)) {
       nearest = &p;
     }
     if (!in_reach(p) || p.distance > 0.0) continue;
     ++at_contact;
     if (p.distance < 0.0 && (!deepest || p.fraction > deepest->fraction)) deepest = &p;
-    lines << "  " << pair_text(p) << ": " << ProximityName(m, p) << ", distance " << p.distance << " m, "
-          << Fixed(100.0 * p.fraction, 1) << " % of " << m.surfaces[p.thinner].name << " (" << p.thickness << " m)\n";
+    lines << "  " << pair_text(p) << ": " << ProximityName(m, p) << ", distance " << p.distance
+          << " m, " << Fixed(100.0 * p.fraction, 1) << " % of " << m.surfaces[p.thinner].name
+          << " (" << p.thickness << " m)\n";
     if (!forgiven && p.fraction > kInitialPenetrationWarningFraction) {
       ++deep;
       warnings.push_back(InitialPenetrationWarning(m, p));
     }
   }
   std::ostringstream o;
-  o << "initial contacts: " << pairs.size() << (pairs.size() == 1 ? " pair, " : " pairs, ") << at_contact
-    << " at or below contact, " << deep << " deeper than " << 100.0 * kInitialPenetrationWarningFraction
-    << " % of the thinner surface";
+  o << "initial contacts: " << pairs.size() << (pairs.size() == 1 ? " pair, " : " pairs, ")
+    << at_contact << " at or below contact, " << deep << " deeper than "
+    << 100.0 * kInitialPenetrationWarningFraction << " % of the thinner surface";
   if (deepest) {
-    o << "; deepest " << -deepest->distance << " m = " << Fixed(100.0 * deepest->fraction, 1) << " % of "
-      << m.surfaces[deepest->thinner].name << ", " << pair_text(*deepest) << ", " << ProximityName(m, *deepest);
+    o << "; deepest " << -deepest->distance << " m = " << Fixed(100.0 * deepest->fraction, 1)
+      << " % of " << m.surfaces[deepest->thinner].name << ", " << pair_text(*deepest) << ", "
+      << ProximityName(m, *deepest);
   }
   if (nearest) o << "; nearest apart " << nearest->distance << " m, " << pair_text(*nearest);
   o << "; every pair in " << csv << "\n" << lines.str();
@@ -479,11 +514,13 @@ struct EnergyCheck {
   double work_done = 0.0;  // [J] W
   double stored = 0.0;     // [J] U0
   bool failed() const {
-    return std::max(std::abs(error), created) > kEnergyWarningFraction * std::max(work_done, kEnergyWarningFloor);
+    return std::max(std::abs(error), created) >
+           kEnergyWarningFraction * std::max(work_done, kEnergyWarningFloor);
   }
 };
 
-EnergyCheck CalcEnergyCheck(const Energy& e0, double stored, const Energy& e, const State& s, double potential_swing) {
+EnergyCheck CalcEnergyCheck(const Energy& e0, double stored, const Energy& e, const State& s,
+                            double potential_swing) {
   EnergyCheck c;
   const double change = (e.kinetic + e.potential) - (e0.kinetic + e0.potential);
   c.error = change - s.work_elements - s.work_fields - s.work_prescribed;
@@ -494,15 +531,16 @@ EnergyCheck CalcEnergyCheck(const Energy& e0, double stored, const Energy& e, co
 }
 
 // The warning of a failed energy check, at the element with the largest power.
-Diagnostic EnergyWarning(const Model& m, const Data& d, const EnergyCheck& c, double time, const std::string& deck) {
+Diagnostic EnergyWarning(const Model& m, const Data& d, const EnergyCheck& c, double time,
+                         const std::string& deck) {
   SourceLoc where{deck, 0};
   const std::string carriers = DescribeEnergyCarriers(m, d, &where);
   std::ostringstream o;
   o << std::setprecision(4) << "at t = " << time << " s the energy balance is off by more than "
     << 100.0 * kEnergyWarningFraction << " % of the work done (" << c.work_done << " J): ";
   if (c.created >= std::abs(c.error)) {
-    o << "the restraints and contacts have given back " << c.created << " J more than was stored in them ("
-      << c.stored << " J at the start)";
+    o << "the restraints and contacts have given back " << c.created
+      << " J more than was stored in them (" << c.stored << " J at the start)";
   } else {
     o << "the balance error is " << c.error << " J";
   }
@@ -513,7 +551,8 @@ Diagnostic EnergyWarning(const Model& m, const Data& d, const EnergyCheck& c, do
 
 double CalcChannelValue(const Model& m, const State& s, const Data& d, const Channel& c) {
   switch (c.source) {
-    case ChannelSource::kProbe: return CalcSensorValue(m, s, d, m.probes[c.index]);
+    case ChannelSource::kProbe:
+      return CalcSensorValue(m, s, d, m.probes[c.index]);
     case ChannelSource::kJointDof: {
       std::vector<double> x, xd;
       if (c.sub == 2) {
@@ -526,16 +565,24 @@ double CalcChannelValue(const Model& m, const State& s, const Data& d, const Cha
     case ChannelSource::kRestraint: {
       const ComponentResult& r = d.loads.restraint[c.index][c.component];
       switch (c.sub) {
-        case 0: return r.deflection;
-        case 1: return r.rate;
-        case 2: return r.load.total;
-        case 3: return r.load.elastic;
-        case 4: return r.load.damping;
-        default: return r.load.friction;
+        case 0:
+          return r.deflection;
+        case 1:
+          return r.rate;
+        case 2:
+          return r.load.total;
+        case 3:
+          return r.load.elastic;
+        case 4:
+          return r.load.damping;
+        default:
+          return r.load.friction;
       }
     }
-    case ChannelSource::kSensor: return d.sensor[c.index];
-    case ChannelSource::kSwitch: return s.switch_on[c.index] ? 1.0 : 0.0;
+    case ChannelSource::kSensor:
+      return d.sensor[c.index];
+    case ChannelSource::kSwitch:
+      return s.switch_on[c.index] ? 1.0 : 0.0;
     case ChannelSource::kContact: {
       const ContactProbe& p = m.contact_probes[c.index];
       if (c.sub == 4) {
@@ -584,15 +631,18 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
   sum.files.push_back(base + ".log");
   const double t_end = opt.end_time.value_or(m.time_end);
   const double dt = m.time_step;
-  const double per_second = std::abs(1.0 / dt - std::round(1.0 / dt)) < 1e-9 / dt ? std::round(1.0 / dt) : 0.0;
+  const double per_second =
+      std::abs(1.0 / dt - std::round(1.0 / dt)) < 1e-9 / dt ? std::round(1.0 / dt) : 0.0;
 
   // ---- Header: what runs.
   int ncomponents = 0;
   for (const Restraint& r : m.restraints) ncomponents += static_cast<int>(r.components.size());
   log << "manikin-sim: " << opt.deck_path << "\n"
-      << "model: " << m.nbody() << " bodies, " << m.njoint() << " joints, " << m.nv << " degrees of freedom, "
-      << m.restraints.size() << " restraints (" << ncomponents << " characteristics), " << m.surfaces.size()
-      << " surfaces, " << m.contacts.size() << " contacts (" << m.contact_pairs.size() << " candidate pairs), " << m.sensors.size() << " sensors, " << m.switches.size() << " switches\n"
+      << "model: " << m.nbody() << " bodies, " << m.njoint() << " joints, " << m.nv
+      << " degrees of freedom, " << m.restraints.size() << " restraints (" << ncomponents
+      << " characteristics), " << m.surfaces.size() << " surfaces, " << m.contacts.size()
+      << " contacts (" << m.contact_pairs.size() << " candidate pairs), " << m.sensors.size()
+      << " sensors, " << m.switches.size() << " switches\n"
       << "analysis: t = " << m.time_start << " .. " << t_end << " s, step " << dt << " s, "
       << (m.runge_kutta ? "RUNGE_KUTTA" : "EULER") << "\n";
   for (const std::string& r : opt.remarks) log << r << "\n";
@@ -623,7 +673,9 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
   }
   sum.files.push_back(base + ".jntpos");
   KinematicsWriter kinematics;
-  if (const std::string err = kinematics.Open(path(base + ".kin.h5"), opt.deck_path, base, Geometry(m)); !err.empty()) {
+  if (const std::string err =
+          kinematics.Open(path(base + ".kin.h5"), opt.deck_path, base, Geometry(m));
+      !err.empty()) {
     sum.stop_reason = err;
     log << "error: " << err << "\n";
     return sum;
@@ -653,8 +705,10 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
     if (dof_stamp[key] != stamp) {
       dof_stamp[key] = stamp;
       std::vector<double> x, xd;
-      if (c.sub == 2) CalcJointDofAccelerations(m, s.q, s.v, d.qdd, c.index, dof_values[key]);
-      else CalcJointDofs(m, s.q, s.v, c.index, x, &xd), dof_values[key] = c.sub == 0 ? x : xd;
+      if (c.sub == 2)
+        CalcJointDofAccelerations(m, s.q, s.v, d.qdd, c.index, dof_values[key]);
+      else
+        CalcJointDofs(m, s.q, s.v, c.index, x, &xd), dof_values[key] = c.sub == 0 ? x : xd;
     }
     return dof_values[key][c.component];
   };
@@ -693,7 +747,9 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
   sum.stored_initial = CalcStoredEnergy(m, d, sum.initial_contacts);
   if (!m.contact_pairs.empty()) {
     const std::string csv = base + ".contact_init.csv";
-    if (std::string err = WriteFileAtomically(path(csv), FormatContactInit(m, sum.initial_contacts)); !err.empty()) {
+    if (std::string err =
+            WriteFileAtomically(path(csv), FormatContactInit(m, sum.initial_contacts));
+        !err.empty()) {
       log << "warning: " << err << "\n";
     } else {
       sum.files.push_back(csv);
@@ -705,7 +761,9 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
   long next_out = 0, next_ani = 0;
   double last_animated = -INFINITY, kinetic_max = sum.initial.kinetic, potential_swing = 0.0;
   const auto wall0 = std::chrono::steady_clock::now();
-  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
+  auto wall = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  };
   double last_progress = 0.0;
   std::string stop;
   std::vector<bool> gimbal_reported(m.restraints.size(), false);
@@ -720,8 +778,10 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
       if (gimbal_reported[r]) continue;
       gimbal_reported[r] = true;
       const Restraint& rs = m.restraints[r];
-      log << "t = " << s.time << " s: warning: restraint " << rs.path << " (" << rs.loc.file << ":" << rs.loc.line
-          << ") is at gimbal lock (its second Cardan angle within 0.6 degrees of +-90); its torque is held "
+      log << "t = " << s.time << " s: warning: restraint " << rs.path << " (" << rs.loc.file << ":"
+          << rs.loc.line
+          << ") is at gimbal lock (its second Cardan angle within 0.6 degrees of +-90); its torque "
+             "is held "
           << "bounded there\n";
     }
     record_step(s, d);
@@ -739,14 +799,15 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
       kinetic_max = std::max(kinetic_max, e.kinetic);
       potential_swing = std::max(potential_swing, std::abs(e.potential - sum.initial.potential));
       // The energy check (run.h): counted at every output time, warned about once.
-      const EnergyCheck check = CalcEnergyCheck(sum.initial, sum.stored_initial, e, s, potential_swing);
+      const EnergyCheck check =
+          CalcEnergyCheck(sum.initial, sum.stored_initial, e, s, potential_swing);
       const double error = check.error;
       if (check.failed() && s.energy_warnings++ == 0) {
         sum.warnings.push_back(EnergyWarning(m, d, check, s.time, opt.deck_path));
         log << FormatDiagnostic(sum.warnings.back()) << "\n";
       }
-      const double scale = std::max({kinetic_max, potential_swing, std::abs(s.work_elements), std::abs(s.work_fields),
-                                     std::abs(s.work_prescribed), 1.0});
+      const double scale = std::max({kinetic_max, potential_swing, std::abs(s.work_elements),
+                                     std::abs(s.work_fields), std::abs(s.work_prescribed), 1.0});
       if (!std::isfinite(error) || std::abs(error) > 0.5 * scale) {
         std::ostringstream o;
         o << "energy blow-up at t = " << s.time << " s: the energy balance is off by " << error
@@ -780,7 +841,8 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
     // No drift from summing the step; with a step that divides a second (1e-5 s) the
     // time is steps / (1/dt), the double nearest the decimal time, so files read 0.1681,
     // not 0.16810000000000003.
-    s.time = m.time_start + (per_second > 0 ? static_cast<double>(sum.steps) / per_second : sum.steps * dt);
+    s.time = m.time_start +
+             (per_second > 0 ? static_cast<double>(sum.steps) / per_second : sum.steps * dt);
     if (opt.progress && (sum.steps & 255) == 0) {
       const double w = wall();
       if (w - last_progress >= 0.2) {
@@ -802,9 +864,12 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
 
   // ---- Filtering, injury criteria, PEAK and INJURY files.
   const double wall_post = wall();
-  if (std::string err = rec.PostProcess(path, base, sum.files, log_lines); !err.empty() && stop.empty()) stop = err;
+  if (std::string err = rec.PostProcess(path, base, sum.files, log_lines);
+      !err.empty() && stop.empty())
+    stop = err;
   for (const std::string& line : log_lines) log << line << "\n";
-  if (rec.has_work()) log << "filtering and criteria: " << Fixed(wall() - wall_post, 3) << " s wall\n";
+  if (rec.has_work())
+    log << "filtering and criteria: " << Fixed(wall() - wall_post, 3) << " s wall\n";
 
   // ---- Summary.
   sum.wall_seconds = wall();
@@ -820,27 +885,31 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
   sum.work_fields = s.work_fields;
   sum.work_prescribed = s.work_prescribed;
   sum.energy_warnings = s.energy_warnings;
-  sum.energy_error = (sum.final.kinetic + sum.final.potential) - (sum.initial.kinetic + sum.initial.potential) -
-                     sum.work_elements - sum.work_fields - sum.work_prescribed;
+  sum.energy_error = (sum.final.kinetic + sum.final.potential) -
+                     (sum.initial.kinetic + sum.initial.potential) - sum.work_elements -
+                     sum.work_fields - sum.work_prescribed;
   if (!m.joint_state_changes.empty()) {
     log << "released joints: " << sum.released.size();
     for (const auto& [t, j] : sum.released) log << " " << m.joint_name[j] << "@" << t;
     log << "\n";
   }
-  if (sum.completed) log << "completed at t = " << s.time << " s\n";
-  else log << "stopped: " << stop << "\n";
+  if (sum.completed)
+    log << "completed at t = " << s.time << " s\n";
+  else
+    log << "stopped: " << stop << "\n";
   log << "steps: " << sum.steps << ", wall time " << Fixed(sum.wall_seconds, 3) << " s, "
       << Fixed(sum.us_per_step, 2) << " us per step\n"
-      << "energy [J]: kinetic " << sum.initial.kinetic << " -> " << sum.final.kinetic << ", potential "
-      << sum.initial.potential << " -> " << sum.final.potential << ", elastic in restraints and contacts at the start "
-      << sum.stored_initial << "\n"
+      << "energy [J]: kinetic " << sum.initial.kinetic << " -> " << sum.final.kinetic
+      << ", potential " << sum.initial.potential << " -> " << sum.final.potential
+      << ", elastic in restraints and contacts at the start " << sum.stored_initial << "\n"
       << "work [J]: restraints and contacts " << sum.work_elements << " (damping and friction "
-      << sum.work_dissipated << "), time-varying fields " << sum.work_fields << ", prescribed motion "
-      << sum.work_prescribed << "\n"
+      << sum.work_dissipated << "), time-varying fields " << sum.work_fields
+      << ", prescribed motion " << sum.work_prescribed << "\n"
       << "energy balance error: " << sum.energy_error << " J\n";
   if (sum.energy_warnings > 0) {
-    log << "energy check: off by more than " << 100.0 * kEnergyWarningFraction << " % of the work done at "
-        << sum.energy_warnings << " output times (the first is warned about above)\n";
+    log << "energy check: off by more than " << 100.0 * kEnergyWarningFraction
+        << " % of the work done at " << sum.energy_warnings
+        << " output times (the first is warned about above)\n";
   }
   log << "files in " << opt.run_dir << ":";
   for (const std::string& f : sum.files) log << " " << f;

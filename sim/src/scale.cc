@@ -54,14 +54,22 @@ std::optional<Dim> ParseUnit(std::string_view u) {
       tok = tok.substr(0, caret);
     }
     Dim b;
-    if (tok == "m") b = {1, 0, 0};
-    else if (tok == "kg") b = {0, 1, 0};
-    else if (tok == "s") b = {0, 0, 1};
-    else if (tok == "N") b = {1, 1, -2};
-    else if (tok == "J") b = {2, 1, -2};
-    else if (tok == "Pa") b = {-1, 1, -2};
-    else if (tok == "rad" || tok == "1") b = {0, 0, 0};
-    else return std::nullopt;
+    if (tok == "m")
+      b = {1, 0, 0};
+    else if (tok == "kg")
+      b = {0, 1, 0};
+    else if (tok == "s")
+      b = {0, 0, 1};
+    else if (tok == "N")
+      b = {1, 1, -2};
+    else if (tok == "J")
+      b = {2, 1, -2};
+    else if (tok == "Pa")
+      b = {-1, 1, -2};
+    else if (tok == "rad" || tok == "1")
+      b = {0, 0, 0};
+    else
+      return std::nullopt;
     d.L += sign * power * b.L;
     d.M += sign * power * b.M;
     d.T += sign * power * b.T;
@@ -114,10 +122,10 @@ const Law kUnit{};
 
 struct CharUse {
   ElementIndex ch = kNoElement;
-  Node* referrer = nullptr;   // node holding the reference (rewritten when a copy serves it)
+  Node* referrer = nullptr;  // node holding the reference (rewritten when a copy serves it)
   std::string attr;
   bool rotational = false;
-  int part = -1;              // -1: reference space (unit law)
+  int part = -1;  // -1: reference space (unit law)
 };
 
 struct FuncUse {
@@ -125,7 +133,7 @@ struct FuncUse {
   Node* referrer = nullptr;
   std::string attr;
   double fx = 1, fy = 1;
-  std::string suffix;         // for a copy's name
+  std::string suffix;  // for a copy's name
 };
 
 struct DefineUse {
@@ -135,8 +143,8 @@ struct DefineUse {
 
 class Scaler {
  public:
-  Scaler(const ParModel& par, const std::vector<PartFactors>& factors, double modulus_ratio, Deck& deck,
-         Diagnostics& diag)
+  Scaler(const ParModel& par, const std::vector<PartFactors>& factors, double modulus_ratio,
+         Deck& deck, Diagnostics& diag)
       : par_(par), deck_(deck), diag_(diag), index_(deck, index_diag_) {
     for (const PartFactors& f : factors) laws_.push_back(MakeLaw(f, modulus_ratio));
     for (const Diagnostic& d : index_diag_.items()) {
@@ -147,7 +155,8 @@ class Scaler {
   bool Run(std::vector<std::string>* notes) {
     notes_ = notes;
     if (!MapBodies()) return false;
-    for (ElementIndex e = 0; e < static_cast<ElementIndex>(index_.elements().size()); ++e) Element(e);
+    for (ElementIndex e = 0; e < static_cast<ElementIndex>(index_.elements().size()); ++e)
+      Element(e);
     if (diag_.HasErrors()) return false;
     ScaleCharacteristics();
     ScaleFunctions();
@@ -168,7 +177,8 @@ class Scaler {
   Node& Mutable(ElementIndex e) { return const_cast<Node&>(*index_.at(e).node); }
   const Node& N(ElementIndex e) const { return *index_.at(e).node; }
   void Note(std::string s) {
-    if (notes_ && std::find(notes_->begin(), notes_->end(), s) == notes_->end()) notes_->push_back(std::move(s));
+    if (notes_ && std::find(notes_->begin(), notes_->end(), s) == notes_->end())
+      notes_->push_back(std::move(s));
   }
 
   // The element a reference attribute of `node` names, resolved from `from` (the element
@@ -182,15 +192,18 @@ class Scaler {
     }
     return r.element;
   }
-  ElementIndex Ref(ElementIndex from, std::string_view attr, uint32_t classes) { return RefOn(from, N(from), attr, classes); }
+  ElementIndex Ref(ElementIndex from, std::string_view attr, uint32_t classes) {
+    return RefOn(from, N(from), attr, classes);
+  }
 
   bool MapBodies() {
     std::map<std::string, int> wanted;
     for (size_t p = 0; p < par_.parts.size(); ++p) {
       for (const std::string& b : par_.parts[p].bodies) {
         if (wanted.count(b)) {
-          diag_.Error({par_.path, par_.parts[p].line}, "body '" + b + "' is in two parts: " +
-                                                          par_.parts[wanted[b]].name + " and " + par_.parts[p].name);
+          diag_.Error({par_.path, par_.parts[p].line},
+                      "body '" + b + "' is in two parts: " + par_.parts[wanted[b]].name + " and " +
+                          par_.parts[p].name);
         }
         wanted[b] = static_cast<int>(p);
       }
@@ -209,8 +222,9 @@ class Scaler {
     }
     for (const auto& [b, p] : wanted) {
       if (!found.count(b)) {
-        diag_.Error({par_.path, par_.parts[p].line}, "PART '" + par_.parts[p].name + "' lists body '" + b +
-                                                         "', which the deck " + par_.user_file + " does not have");
+        diag_.Error({par_.path, par_.parts[p].line},
+                    "PART '" + par_.parts[p].name + "' lists body '" + b + "', which the deck " +
+                        par_.user_file + " does not have");
       }
     }
     return !diag_.HasErrors();
@@ -248,14 +262,16 @@ class Scaler {
     if (it == define_uses_.end()) {
       define_uses_[{name, def}] = {factor, use};
     } else if (std::abs(it->second.factor / factor - 1) > 1e-9) {
-      diag_.Error(Loc(from), "DEFINE '" + name + "' is used where it scales by " + FormatNumber(factor) + " (" + use +
-                                 ") and by " + FormatNumber(it->second.factor) + " (" + it->second.first_use +
+      diag_.Error(Loc(from), "DEFINE '" + name + "' is used where it scales by " +
+                                 FormatNumber(factor) + " (" + use + ") and by " +
+                                 FormatNumber(it->second.factor) + " (" + it->second.first_use +
                                  "): give each use its own DEFINE");
     }
   }
 
   // Multiplies the components of an attribute. A whole-value #name scales the DEFINE.
-  void ScaleValue(ElementIndex ctx, Node& node, std::string_view attr, const std::vector<double>& f) {
+  void ScaleValue(ElementIndex ctx, Node& node, std::string_view attr,
+                  const std::vector<double>& f) {
     Attribute* a = node.FindAttribute(attr);
     handled_.insert(std::string(attr));
     if (!a) return;
@@ -264,8 +280,9 @@ class Scaler {
       bool same = true;
       for (double x : f) same = same && std::abs(x / f[0] - 1) < 1e-12;
       if (!same) {
-        diag_.Error(Loc(ctx), index_.Describe(ctx) + " " + std::string(attr) + " = " + std::string(v) +
-                                  ": a DEFINE cannot take different factors per component; write the values");
+        diag_.Error(Loc(ctx),
+                    index_.Describe(ctx) + " " + std::string(attr) + " = " + std::string(v) +
+                        ": a DEFINE cannot take different factors per component; write the values");
         return;
       }
       UseDefine(ctx, std::string(v.substr(1)), f[0]);
@@ -277,8 +294,9 @@ class Scaler {
       return;
     }
     if (f.size() != 1 && r.values.size() != f.size()) {
-      diag_.Error(Loc(ctx), index_.Describe(ctx) + " " + std::string(attr) + " has " + std::to_string(r.values.size()) +
-                                " values, expected " + std::to_string(f.size()));
+      diag_.Error(Loc(ctx), index_.Describe(ctx) + " " + std::string(attr) + " has " +
+                                std::to_string(r.values.size()) + " values, expected " +
+                                std::to_string(f.size()));
       return;
     }
     bool changed = false;
@@ -290,12 +308,13 @@ class Scaler {
     }
     if (!changed) return;
     if (v.find_first_not_of("0123456789.eE+- \t\n") != std::string_view::npos) {
-      Note("expressions in scaled values are written as their scaled numbers (e.g. " + index_.Describe(ctx) + " " +
-           std::string(attr) + ")");
+      Note("expressions in scaled values are written as their scaled numbers (e.g. " +
+           index_.Describe(ctx) + " " + std::string(attr) + ")");
     }
     a->value = out;
   }
-  void ScaleUnit(ElementIndex ctx, Node& node, std::string_view attr, const Law& law, bool rotational = false) {
+  void ScaleUnit(ElementIndex ctx, Node& node, std::string_view attr, const Law& law,
+                 bool rotational = false) {
     const ElementSpec* spec = index_.at(ctx).spec;
     const AttributeSpec* as = spec ? FindAttributeSpec(*spec, attr) : nullptr;
     if (!as) return;
@@ -306,12 +325,14 @@ class Scaler {
     ScaleValue(ctx, Mutable(ctx), attr, {g[0], g[1], g[2]});
   }
 
-  void UseChar(ElementIndex from, Node& referrer, const std::string& attr, bool rotational, int part, uint32_t classes) {
+  void UseChar(ElementIndex from, Node& referrer, const std::string& attr, bool rotational,
+               int part, uint32_t classes) {
     handled_.insert(attr);
     const ElementIndex ch = RefOn(from, referrer, attr, classes);
     if (ch != kNoElement) char_uses_.push_back({ch, &referrer, attr, rotational, part});
   }
-  void UseFunc(ElementIndex from, Node& referrer, const std::string& attr, double fx, double fy, std::string suffix) {
+  void UseFunc(ElementIndex from, Node& referrer, const std::string& attr, double fx, double fy,
+               std::string suffix) {
     handled_.insert(attr);
     const ElementIndex fn = RefOn(from, referrer, attr, kRefFunction);
     if (fn == kNoElement) return;
@@ -332,8 +353,8 @@ class Scaler {
     bool kept = false;
     if (tag == "BODY.RIGID") {
       Body(e);
-    } else if (tag == "CRDSYS_OBJECT_1.MB" || tag == "CRDSYS_OBJECT_2.MB" || tag == "POINT_OBJECT_1.MB" ||
-               tag == "POINT_OBJECT_2.MB") {
+    } else if (tag == "CRDSYS_OBJECT_1.MB" || tag == "CRDSYS_OBJECT_2.MB" ||
+               tag == "POINT_OBJECT_1.MB" || tag == "POINT_OBJECT_2.MB") {
       const int p = BodyPart(Ref(e, "BODY", kRefBody));
       ScaleVector(e, "POS", LawOf(p).g);
     } else if (tag == "SURFACE.ELLIPSOID") {
@@ -348,10 +369,13 @@ class Scaler {
       const ElementIndex j = Ref(e, "JOINT", kRefJoint);
       const Law& l = LawOf(JointPart(j));
       for (const char* a : {"D1", "D2", "D3"}) ScaleValue(e, n, a, {l.lambda});
-      for (const char* a : {"R1", "R2", "R3", "ORIENT", "Q1", "Q2", "Q3", "Q4", "Q5", "Q6", "Q7"}) handled_.insert(a);
+      for (const char* a : {"R1", "R2", "R3", "ORIENT", "Q1", "Q2", "Q3", "Q4", "Q5", "Q6", "Q7"})
+        handled_.insert(a);
       for (const char* a : {"Q1", "Q2", "Q3"}) {
         if (n.Has(a) && j != kNoElement && N(j).name.find("FREE") != std::string::npos) {
-          diag_.Error(Loc(e), index_.Describe(e) + " gives " + a + " of a free joint: write D1..D3 so that the scaler can scale them");
+          diag_.Error(Loc(e),
+                      index_.Describe(e) + " gives " + a +
+                          " of a free joint: write D1..D3 so that the scaler can scale them");
         }
       }
     } else if (tag == "INITIAL.JOINT_VEL") {
@@ -376,20 +400,25 @@ class Scaler {
       ScaleUnit(e, n, "FRIC_LOAD", LawOf(p), rot);
     } else if (tag == "RESTRAINT.CARDAN") {
       const int p = ChildPart(e, "CRDSYS_OBJECT_2.MB");
-      for (const char* a : {"R1_CHAR", "R2_CHAR", "R3_CHAR"}) UseChar(e, n, a, true, p, kRefCharLoad);
-      for (const char* a : {"R1_FRIC_TORQUE", "R2_FRIC_TORQUE", "R3_FRIC_TORQUE"}) ScaleUnit(e, n, a, LawOf(p));
-      if (n.Has("RAMP")) Note("RESTRAINT.CARDAN RAMP times are kept: they are a start-up device, not body time");
+      for (const char* a : {"R1_CHAR", "R2_CHAR", "R3_CHAR"})
+        UseChar(e, n, a, true, p, kRefCharLoad);
+      for (const char* a : {"R1_FRIC_TORQUE", "R2_FRIC_TORQUE", "R3_FRIC_TORQUE"})
+        ScaleUnit(e, n, a, LawOf(p));
+      if (n.Has("RAMP"))
+        Note("RESTRAINT.CARDAN RAMP times are kept: they are a start-up device, not body time");
       handled_.insert("RAMP");
     } else if (tag == "RESTRAINT.POINT") {
       int p = ChildPart(e, "POINT_OBJECT_2.MB");
       if (p < 0) p = ChildPart(e, "CRDSYS_OBJECT_1.MB");
-      for (const char* a : {"D1_CHAR", "D2_CHAR", "D3_CHAR"}) UseChar(e, n, a, false, p, kRefCharLoad);
+      for (const char* a : {"D1_CHAR", "D2_CHAR", "D3_CHAR"})
+        UseChar(e, n, a, false, p, kRefCharLoad);
     } else if (tag == "RESTRAINT.KELVIN") {
       int p = ChildPart(e, "POINT_OBJECT_2.MB");
       if (p < 0) p = ChildPart(e, "POINT_OBJECT_1.MB");
       UseChar(e, n, "CHAR", false, p, kRefCharLoad);
       for (const Attribute& a : n.attributes) {
-        if (a.name != "CHAR" && a.name != "NAME" && a.name != "ID") ScaleUnit(e, n, a.name, LawOf(p));
+        if (a.name != "CHAR" && a.name != "NAME" && a.name != "ID")
+          ScaleUnit(e, n, a.name, LawOf(p));
       }
     } else if (tag == "RESTRAINT.FLEX_TORS") {
       const int p = ChildPart(e, "CRDSYS_OBJECT_2.MB");
@@ -426,19 +455,22 @@ class Scaler {
         Note(tag + " intercepts and offsets are kept: choose the rows of the target's size");
       }
       kept = true;
-    } else if (tag.rfind("CONTROL_", 0) == 0 || tag.rfind("TIME_HISTORY", 0) == 0 || tag.rfind("OUTPUT_", 0) == 0 ||
+    } else if (tag.rfind("CONTROL_", 0) == 0 || tag.rfind("TIME_HISTORY", 0) == 0 ||
+               tag.rfind("OUTPUT_", 0) == 0 ||
                (tag.size() > 4 && tag.compare(tag.size() - 4, 4, ".REF") == 0)) {
       kept = true;  // analysis control, output, and objects of the reference space
     } else if (tag == "DEFINE") {
       kept = true;  // scaled through its uses
-    } else if (tag == "CHARACTERISTIC.LOAD" || tag == "CHARACTERISTIC.CONTACT" || tag == "FUNCTION.XY" ||
-               tag == "TABLE") {
+    } else if (tag == "CHARACTERISTIC.LOAD" || tag == "CHARACTERISTIC.CONTACT" ||
+               tag == "FUNCTION.XY" || tag == "TABLE") {
       kept = true;  // scaled through their uses
-    } else if (tag == "MOTION.JOINT_POS" || tag == "MOTION.JOINT_VEL" || tag == "MOTION.JOINT_ACC" ||
-               tag == "LOAD.SYSTEM_ACC" || tag == "BELT" || tag == "FE_MODEL" || tag.rfind("CHARACTERISTIC.", 0) == 0 ||
+    } else if (tag == "MOTION.JOINT_POS" || tag == "MOTION.JOINT_VEL" ||
+               tag == "MOTION.JOINT_ACC" || tag == "LOAD.SYSTEM_ACC" || tag == "BELT" ||
+               tag == "FE_MODEL" || tag.rfind("CHARACTERISTIC.", 0) == 0 ||
                tag == "FUNCTION.ENCRYPTED") {
-      diag_.Error(Loc(e), index_.Describe(e) + ": the scaler has no law for this element; a parameter model holds "
-                                                "the body model only (put scenario loads in the scenario deck)");
+      diag_.Error(Loc(e), index_.Describe(e) +
+                              ": the scaler has no law for this element; a parameter model holds "
+                              "the body model only (put scenario loads in the scenario deck)");
       return;
     }
     if (kept) return;
@@ -473,7 +505,8 @@ class Scaler {
     Eigen::Matrix3d I;
     I << v[0], v[3], v[5], v[3], v[1], v[4], v[5], v[4], v[2];
     const ElementIndex o = Ref(e, "ORIENT_INERTIA", kRefOrientation);
-    const Eigen::Matrix3d R = o == kNoElement ? Eigen::Matrix3d::Identity() : sim::CompileOrientation(index_, o);
+    const Eigen::Matrix3d R =
+        o == kNoElement ? Eigen::Matrix3d::Identity() : sim::CompileOrientation(index_, o);
     // Second moments J = integral r r^T dm = tr(I)/2 - I map exactly under x' = S x with the
     // mass scaled by mu: J' = mu S J S (docs/theory/scaling.md).
     const Eigen::Matrix3d Ib = R * I * R.transpose();
@@ -484,7 +517,8 @@ class Scaler {
     const Eigen::Matrix3d I2 = R.transpose() * I2b * R;
     const double w[6] = {I2(0, 0), I2(1, 1), I2(2, 2), I2(0, 1), I2(1, 2), I2(0, 2)};
     std::string out;
-    for (int i = 0; i < 6; ++i) out += (i ? " " : "") + DeckNumber(std::abs(w[i]) < 1e-15 * I2.trace() ? 0.0 : w[i]);
+    for (int i = 0; i < 6; ++i)
+      out += (i ? " " : "") + DeckNumber(std::abs(w[i]) < 1e-15 * I2.trace() ? 0.0 : w[i]);
     n.SetValue("INERTIA", out);
   }
 
@@ -535,7 +569,8 @@ class Scaler {
     const EvalResult a = index_.EvaluateList(e, n.Value("SEMI_AXIS"));
     handled_.insert("SEMI_AXIS");
     if (!a.ok || a.values.size() != 3) {
-      diag_.Error(Loc(e), index_.Describe(e) + " SEMI_AXIS: " + (a.ok ? "needs 3 values" : a.error));
+      diag_.Error(Loc(e),
+                  index_.Describe(e) + " SEMI_AXIS: " + (a.ok ? "needs 3 values" : a.error));
       return;
     }
     const Eigen::Vector3d inv2(1 / (a.values[0] * a.values[0]), 1 / (a.values[1] * a.values[1]),
@@ -546,7 +581,8 @@ class Scaler {
     Eigen::Matrix3d Q = eig.eigenvectors();
     if (Q.determinant() < 0) Q.col(2) = -Q.col(2);
     const Eigen::Vector3d axes = eig.eigenvalues().cwiseSqrt().cwiseInverse();
-    n.SetValue("SEMI_AXIS", DeckNumber(axes[0]) + " " + DeckNumber(axes[1]) + " " + DeckNumber(axes[2]));
+    n.SetValue("SEMI_AXIS",
+               DeckNumber(axes[0]) + " " + DeckNumber(axes[1]) + " " + DeckNumber(axes[2]));
     const EvalResult dr = index_.EvaluateScalar(e, n.Has("DEGREE") ? n.Value("DEGREE") : "2");
     if (!dr.ok) {
       diag_.Error(Loc(e), index_.Describe(e) + " DEGREE: " + dr.error);
@@ -554,36 +590,44 @@ class Scaler {
     }
     const double degree = dr.values[0];
     if (degree != 2) {
-      Note(index_.Describe(e) + " (degree " + FormatNumber(degree) + ") is turned against its body and scaled with "
-           "different factors per direction: its new axes are those of the degree-2 ellipsoid, an approximation");
+      Note(index_.Describe(e) + " (degree " + FormatNumber(degree) +
+           ") is turned against its body and scaled with "
+           "different factors per direction: its new axes are those of the degree-2 ellipsoid, an "
+           "approximation");
     }
     Copy ori{&n, Node{NodeKind::kElement}};
     ori.node.name = "ORIENTATION.MATRIX";
-    const std::string name = UniqueName("ORIENTATION.MATRIX", std::string(n.Value("NAME")) + "_scaled_ori");
+    const std::string name =
+        UniqueName("ORIENTATION.MATRIX", std::string(n.Value("NAME")) + "_scaled_ori");
     ori.node.SetValue("NAME", name);
     std::string m;
     for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) m += (m.empty() ? "" : " ") + DeckNumber(std::abs(Q(i, j)) < 1e-15 ? 0.0 : Q(i, j));
+      for (int j = 0; j < 3; ++j)
+        m += (m.empty() ? "" : " ") + DeckNumber(std::abs(Q(i, j)) < 1e-15 ? 0.0 : Q(i, j));
     }
     ori.node.SetValue("MATRIX", m);
     copies_.push_back(std::move(ori));
     Mutable(c).SetValue("ORIENT", name);
-    Note(index_.Describe(e) + ": new axes for its scaled shape in ORIENTATION.MATRIX '" + name + "'");
+    Note(index_.Describe(e) + ": new axes for its scaled shape in ORIENTATION.MATRIX '" + name +
+         "'");
   }
 
   void Cylinder(ElementIndex e) {
     Node& n = Mutable(e);
     const ElementIndex c = index_.FindChild(e, "CRDSYS_OBJECT_1.MB");
     const int p = c == kNoElement ? -1 : BodyPart(Ref(c, "BODY", kRefBody));
-    const auto f = c == kNoElement ? std::optional<Eigen::Vector3d>(Eigen::Vector3d::Ones()) : AxisFactors(SurfaceAxes(c), LawOf(p));
+    const auto f = c == kNoElement ? std::optional<Eigen::Vector3d>(Eigen::Vector3d::Ones())
+                                   : AxisFactors(SurfaceAxes(c), LawOf(p));
     if (!f) {
-      diag_.Error(Loc(e), index_.Describe(e) + " is turned against its body's axes and its part has different factors "
-                                               "per direction: an exact scaled shape would need new axes; align the "
-                                               "surface with the body axes");
+      diag_.Error(Loc(e),
+                  index_.Describe(e) +
+                      " is turned against its body's axes and its part has different factors "
+                      "per direction: an exact scaled shape would need new axes; align the "
+                      "surface with the body axes");
     } else {
       if (std::abs((*f)[0] / (*f)[1] - 1) > 0.01) {
-        Note(index_.Describe(e) + ": the cross-section factors differ (" + FormatNumber((*f)[0]) + ", " +
-             FormatNumber((*f)[1]) + "); the radius takes their geometric mean");
+        Note(index_.Describe(e) + ": the cross-section factors differ (" + FormatNumber((*f)[0]) +
+             ", " + FormatNumber((*f)[1]) + "); the radius takes their geometric mean");
       }
       ScaleValue(e, n, "RADIUS", {std::sqrt((*f)[0] * (*f)[1])});
       ScaleValue(e, n, "LENGTH", {(*f)[2]});
@@ -598,7 +642,8 @@ class Scaler {
     ElementIndex s = index_.Resolve(contact, words[0], kRefSurface | kRefGroupMb).element;
     for (int hop = 0; s != kNoElement && N(s).name == "GROUP_MB" && hop < 16; ++hop) {
       const auto members = SplitWhitespace(N(s).Value("SURFACE_LIST"));
-      s = members.empty() ? kNoElement : index_.Resolve(s, members[0], kRefSurface | kRefGroupMb).element;
+      s = members.empty() ? kNoElement
+                          : index_.Resolve(s, members[0], kRefSurface | kRefGroupMb).element;
     }
     if (s == kNoElement) return -1;
     if (N(s).name == "SURFACE.PLANE") return BodyPart(Ref(s, "BODY", kRefBody));
@@ -620,7 +665,7 @@ class Scaler {
     } else if (sn.name == "SENSOR.BODY") {
       p = ChildPart(s, "CRDSYS_OBJECT_1.MB");
       static const std::map<std::string, std::string> kUnits = {
-          {"LIN_POS", "m"}, {"LIN_DISP", "m"}, {"LIN_VEL", "m/s"}, {"LIN_ACC", "m/s^2"},
+          {"LIN_POS", "m"},   {"LIN_DISP", "m"},    {"LIN_VEL", "m/s"},    {"LIN_ACC", "m/s^2"},
           {"ANG_POS", "rad"}, {"ANG_VEL", "rad/s"}, {"ANG_ACC", "rad/s^2"}};
       const auto it = kUnits.find(type);
       unit = it == kUnits.end() ? "" : it->second;
@@ -629,7 +674,8 @@ class Scaler {
       if (p < 0) p = ChildPart(s, "POINT_OBJECT_1.MB");
       unit = type == "DIST_VEL" || type == "REL_VEL" ? "m/s" : "m";
     } else {
-      diag_.Error(Loc(e), index_.Describe(e) + ": the scaler has no law for a level of " + index_.Describe(s));
+      diag_.Error(Loc(e), index_.Describe(e) + ": the scaler has no law for a level of " +
+                              index_.Describe(s));
       return;
     }
     const Law& l = LawOf(p);
@@ -654,7 +700,8 @@ class Scaler {
   }
   std::string NextId(const std::string& tag) {
     long long id = 0;
-    for (ElementIndex e : index_.ElementsNamed(tag)) id = std::max(id, ParseInteger(Trim(N(e).Value("ID"))).value_or(0));
+    for (ElementIndex e : index_.ElementsNamed(tag))
+      id = std::max(id, ParseInteger(Trim(N(e).Value("ID"))).value_or(0));
     for (const Copy& c : copies_) {
       if (c.node.name == tag) id = std::max(id, ParseInteger(Trim(c.node.Value("ID"))).value_or(0));
     }
@@ -664,8 +711,9 @@ class Scaler {
   // Groups the uses of one element by key; the first group keeps the element, the others get
   // copies (made before anything is scaled). Returns, per group, the node to scale.
   template <typename Use, typename KeyFn>
-  std::vector<std::pair<Node*, std::vector<Use*>>> Group(ElementIndex el, std::vector<Use*>& uses, KeyFn key,
-                                                         const std::function<std::string(const Use&)>& suffix) {
+  std::vector<std::pair<Node*, std::vector<Use*>>> Group(
+      ElementIndex el, std::vector<Use*>& uses, KeyFn key,
+      const std::function<std::string(const Use&)>& suffix) {
     std::vector<std::string> keys;
     std::vector<std::pair<Node*, std::vector<Use*>>> groups;
     for (Use* u : uses) {
@@ -685,7 +733,8 @@ class Scaler {
         continue;
       }
       Copy c{&orig, orig};
-      const std::string name = UniqueName(orig.name, std::string(orig.Value("NAME")) + "_" + suffix(*groups[g].second[0]));
+      const std::string name = UniqueName(
+          orig.name, std::string(orig.Value("NAME")) + "_" + suffix(*groups[g].second[0]));
       c.node.SetValue("NAME", name);
       if (c.node.Has("ID")) c.node.SetValue("ID", NextId(orig.name));
       copies_.push_back(std::move(c));
@@ -705,7 +754,8 @@ class Scaler {
         continue;
       }
       const auto groups = Group<CharUse>(
-          ch, uses, [&](const CharUse& u) { return LawOf(u.part).Key() + (u.rotational ? "R" : "T"); },
+          ch, uses,
+          [&](const CharUse& u) { return LawOf(u.part).Key() + (u.rotational ? "R" : "T"); },
           [&](const CharUse& u) { return PartSuffix(u.part) + (u.rotational ? "Rot" : ""); });
       for (const auto& [node, group] : groups) {
         const CharUse& u = *group[0];
@@ -717,7 +767,9 @@ class Scaler {
   void ScaleChar(ElementIndex ch, Node& node, const Law& l, bool rot, const std::string& suffix) {
     for (const Node& c : node.children) {
       if (c.kind == NodeKind::kElement && c.name == "FUNC_USAGE.2D") {
-        diag_.Error(Loc(ch), index_.Describe(ch) + ": FUNC_USAGE.2D in a characteristic is not scaled yet; write the function directly");
+        diag_.Error(Loc(ch), index_.Describe(ch) +
+                                 ": FUNC_USAGE.2D in a characteristic is not scaled yet; write the "
+                                 "function directly");
         return;
       }
     }
@@ -773,7 +825,8 @@ class Scaler {
           const auto y = cells.size() == 2 ? ParseNumber(cells[1]) : std::nullopt;
           if (!x || !y) {
             diag_.Error(index_.LocAt(index_.at(fn).document, row_line),
-                        index_.Describe(fn) + ": table row '" + std::string(tl) + "' is not two numbers 'x y'");
+                        index_.Describe(fn) + ": table row '" + std::string(tl) +
+                            "' is not two numbers 'x y'");
             return;
           }
           out << std::setw(19) << DeckNumber(*x * fx) << std::setw(17) << DeckNumber(*y * fy);
@@ -795,10 +848,12 @@ class Scaler {
         diag_.Error(Loc(define), index_.Describe(define) + " VALUE: " + r.error);
         continue;
       }
-      DefineChange c{name, r.values[0], r.values[0] * use.factor, r.values[0] * use.factor, "scaled by " + FormatNumber(use.factor)};
+      DefineChange c{name, r.values[0], r.values[0] * use.factor, r.values[0] * use.factor,
+                     "scaled by " + FormatNumber(use.factor)};
       if (define_overrides && define_overrides->count(name)) {
         c.written = define_overrides->at(name);
-        c.source = define_sources && define_sources->count(name) ? define_sources->at(name) : "target";
+        c.source =
+            define_sources && define_sources->count(name) ? define_sources->at(name) : "target";
       }
       d.SetValue("VALUE", DeckNumber(c.written));
       defines.push_back(c);
@@ -807,7 +862,8 @@ class Scaler {
       for (const auto& [name, v] : *define_overrides) {
         if (!used.count(name)) {
           const int line = define_lines && define_lines->count(name) ? define_lines->at(name) : 0;
-          diag_.Error({target_path, line}, "the target sets DEFINE '" + name + "' (" + FormatNumber(v) +
+          diag_.Error({target_path, line}, "the target sets DEFINE '" + name + "' (" +
+                                               FormatNumber(v) +
                                                "), which the model does not use in a scaled value");
         }
       }
@@ -824,20 +880,21 @@ class Scaler {
       std::string original_name;  // read before any insertion moves the original
     };
     std::vector<Site> sites;
-    std::function<bool(const Node&, const Node*, std::vector<size_t>&)> find = [&](const Node& at, const Node* want,
-                                                                                  std::vector<size_t>& path) {
-      for (size_t i = 0; i < at.children.size(); ++i) {
-        path.push_back(i);
-        if (&at.children[i] == want || find(at.children[i], want, path)) return true;
-        path.pop_back();
-      }
-      return false;
-    };
+    std::function<bool(const Node&, const Node*, std::vector<size_t>&)> find =
+        [&](const Node& at, const Node* want, std::vector<size_t>& path) {
+          for (size_t i = 0; i < at.children.size(); ++i) {
+            path.push_back(i);
+            if (&at.children[i] == want || find(at.children[i], want, path)) return true;
+            path.pop_back();
+          }
+          return false;
+        };
     for (size_t c = 0; c < copies_.size(); ++c) {
       for (size_t d = 0; d < deck_.documents.size(); ++d) {
         std::vector<size_t> path;
         if (find(deck_.documents[d].node, copies_[c].original, path)) {
-          sites.push_back({path, static_cast<int>(d), c, std::string(copies_[c].original->Value("NAME"))});
+          sites.push_back(
+              {path, static_cast<int>(d), c, std::string(copies_[c].original->Value("NAME"))});
           break;
         }
       }
@@ -856,7 +913,8 @@ class Scaler {
              std::string(parent->children[at].Value("NAME")).rfind(s.original_name, 0) == 0) {
         ++at;
       }
-      parent->children.insert(parent->children.begin() + static_cast<long>(at), copies_[s.copy].node);
+      parent->children.insert(parent->children.begin() + static_cast<long>(at),
+                              copies_[s.copy].node);
     }
   }
 
@@ -870,7 +928,8 @@ class Scaler {
   std::set<std::string> handled_;
   std::vector<CharUse> char_uses_;
   std::vector<FuncUse> func_uses_;
-  std::map<std::pair<std::string, ElementIndex>, DefineUse> define_uses_;  // (VAR_NAME, DEFINE) -> use
+  std::map<std::pair<std::string, ElementIndex>, DefineUse>
+      define_uses_;          // (VAR_NAME, DEFINE) -> use
   std::deque<Copy> copies_;  // stable addresses: uses point into copies
   std::vector<std::string>* notes_ = nullptr;
 };
@@ -928,8 +987,9 @@ std::optional<double> Support(const Posed& p, const sim::Surface& s, const Eigen
 }
 
 // max over surfaces of n . x (the surfaces by name).
-std::optional<double> Extent(const Posed& p, const std::vector<std::string>& names, const Eigen::Vector3d& n,
-                             const std::string& what, Diagnostics& diag, const SourceLoc& loc) {
+std::optional<double> Extent(const Posed& p, const std::vector<std::string>& names,
+                             const Eigen::Vector3d& n, const std::string& what, Diagnostics& diag,
+                             const SourceLoc& loc) {
   double best = -INFINITY;
   for (const std::string& name : names) {
     const auto it = std::find_if(p.model.surfaces.begin(), p.model.surfaces.end(),
@@ -951,7 +1011,8 @@ std::optional<double> Extent(const Posed& p, const std::vector<std::string>& nam
 // Sets joint positions in a copy of the deck (the posture's JOINT_POS over the deck's
 // INITIAL.JOINT_POS of the same joints).
 bool ApplyPosture(const ParModel& par, const PostureSpec& ps, Deck& deck, Diagnostics& diag) {
-  std::function<void(Node&, std::set<std::string>&)> walk = [&](Node& n, std::set<std::string>& done) {
+  std::function<void(Node&, std::set<std::string>&)> walk = [&](Node& n,
+                                                                std::set<std::string>& done) {
     for (Node& c : n.children) {
       if (c.kind != NodeKind::kElement) continue;
       if (c.name == "INITIAL.JOINT_POS") {
@@ -970,7 +1031,8 @@ bool ApplyPosture(const ParModel& par, const PostureSpec& ps, Deck& deck, Diagno
   bool ok = true;
   for (const auto& [joint, dofs] : ps.joints) {
     if (!done.count(joint)) {
-      diag.Error({par.path, ps.line}, "POSTURE '" + ps.name + "': joint '" + joint + "' has no INITIAL.JOINT_POS in the deck");
+      diag.Error({par.path, ps.line}, "POSTURE '" + ps.name + "': joint '" + joint +
+                                          "' has no INITIAL.JOINT_POS in the deck");
       ok = false;
     }
   }
@@ -979,7 +1041,8 @@ bool ApplyPosture(const ParModel& par, const PostureSpec& ps, Deck& deck, Diagno
 
 // The lowest point of the ground surfaces in the deck's own posture.
 std::optional<double> GroundLevel(const ParModel& par, const Posed& p, Diagnostics& diag) {
-  const auto top = Extent(p, par.ground_surfaces, Eigen::Vector3d(0, 0, -1), "GROUND", diag, {par.path, par.ground_line});
+  const auto top = Extent(p, par.ground_surfaces, Eigen::Vector3d(0, 0, -1), "GROUND", diag,
+                          {par.path, par.ground_line});
   if (!top) return std::nullopt;
   return -*top;
 }
@@ -1008,17 +1071,20 @@ Attribute* GroundAttribute(const ParModel& par, Deck& deck) {
 
 // Moves the ground joint so that the ground surfaces' lowest point is at `level`. `posed`
 // receives the deck as last posed when that is the deck as left (for the measurements).
-bool PlaceOnGround(const ParModel& par, Deck& deck, double level, std::optional<Posed>& posed, Diagnostics& diag) {
+bool PlaceOnGround(const ParModel& par, Deck& deck, double level, std::optional<Posed>& posed,
+                   Diagnostics& diag) {
   posed.reset();
   if (par.ground_joint.empty()) return true;
   Attribute* a = GroundAttribute(par, deck);
   if (!a) {
-    diag.Error({par.path, par.ground_line}, "GROUND joint '" + par.ground_joint + "' has no INITIAL.JOINT_POS in the deck");
+    diag.Error({par.path, par.ground_line},
+               "GROUND joint '" + par.ground_joint + "' has no INITIAL.JOINT_POS in the deck");
     return false;
   }
   const auto d0 = ParseNumber(Trim(a->value));
   if (!d0) {
-    diag.Error({par.path, par.ground_line}, "GROUND: " + par.ground_dof + " of '" + par.ground_joint + "' is '" + a->value +
+    diag.Error({par.path, par.ground_line}, "GROUND: " + par.ground_dof + " of '" +
+                                                par.ground_joint + "' is '" + a->value +
                                                 "', not a number");
     return false;
   }
@@ -1040,7 +1106,8 @@ bool PlaceOnGround(const ParModel& par, Deck& deck, double level, std::optional<
     if (std::abs(*z - level) < 1e-9) return true;
     const double slope = (*z - *z_prev) / (d - d_prev);
     if (std::abs(slope) < 1e-6) {
-      diag.Error({par.path, par.ground_line}, "GROUND: moving " + par.ground_dof + " of '" + par.ground_joint +
+      diag.Error({par.path, par.ground_line}, "GROUND: moving " + par.ground_dof + " of '" +
+                                                  par.ground_joint +
                                                   "' does not move the ground surfaces vertically");
       return false;
     }
@@ -1055,8 +1122,8 @@ bool PlaceOnGround(const ParModel& par, Deck& deck, double level, std::optional<
 }
 
 // MeasureDeck, with the deck in its own posture already posed when `own` is given.
-std::map<std::string, double> Measure(const ParModel& par, const Deck& deck, std::optional<Posed> own,
-                                      Diagnostics& diag) {
+std::map<std::string, double> Measure(const ParModel& par, const Deck& deck,
+                                      std::optional<Posed> own, Diagnostics& diag) {
   std::map<std::string, double> out;
   std::map<std::string, Posed> posed;
   if (own) posed.emplace("", std::move(*own));
@@ -1081,12 +1148,14 @@ std::map<std::string, double> Measure(const ParModel& par, const Deck& deck, std
       for (double mass : p.model.body_mass) total += mass;
       v = total;
     } else if (m.type == "HEIGHT" || m.type == "LENGTH_X") {
-      const Eigen::Vector3d n = m.type == "HEIGHT" ? Eigen::Vector3d(0, 0, 1) : Eigen::Vector3d(1, 0, 0);
+      const Eigen::Vector3d n =
+          m.type == "HEIGHT" ? Eigen::Vector3d(0, 0, 1) : Eigen::Vector3d(1, 0, 0);
       const auto hi = Extent(p, m.top, n, what, diag, loc);
       const auto lo = Extent(p, m.bottom, -n, what, diag, loc);
       if (hi && lo) v = *hi + *lo;
     } else {
-      const Eigen::Vector3d n = m.type == "BREADTH" ? Eigen::Vector3d(0, 1, 0) : Eigen::Vector3d(1, 0, 0);
+      const Eigen::Vector3d n =
+          m.type == "BREADTH" ? Eigen::Vector3d(0, 1, 0) : Eigen::Vector3d(1, 0, 0);
       const auto hi = Extent(p, m.surfaces, n, what, diag, loc);
       const auto lo = Extent(p, m.surfaces, -n, what, diag, loc);
       if (hi && lo) v = *hi + *lo;
@@ -1098,7 +1167,8 @@ std::map<std::string, double> Measure(const ParModel& par, const Deck& deck, std
 
 }  // namespace
 
-std::map<std::string, double> MeasureDeck(const ParModel& par, const Deck& deck, Diagnostics& diag) {
+std::map<std::string, double> MeasureDeck(const ParModel& par, const Deck& deck,
+                                          Diagnostics& diag) {
   return Measure(par, deck, std::nullopt, diag);
 }
 
@@ -1113,8 +1183,9 @@ struct Trial {
   std::vector<std::string> notes;
 };
 
-std::optional<Trial> Apply(const ParModel& par, const Deck& reference, const std::vector<PartFactors>& factors,
-                           const Target& target, double ground_level, Diagnostics& diag) {
+std::optional<Trial> Apply(const ParModel& par, const Deck& reference,
+                           const std::vector<PartFactors>& factors, const Target& target,
+                           double ground_level, Diagnostics& diag) {
   Trial t{reference, {}, {}, {}};
   Scaler s(par, factors, target.modulus_ratio, t.deck, diag);
   s.define_overrides = &target.defines;
@@ -1132,14 +1203,16 @@ std::optional<Trial> Apply(const ParModel& par, const Deck& reference, const std
 
 }  // namespace
 
-std::optional<ScaleResult> ScaleModel(const ParModel& par, const Target& target, const ScaleOptions& options,
-                                      Diagnostics& diag) {
+std::optional<ScaleResult> ScaleModel(const ParModel& par, const Target& target,
+                                      const ScaleOptions& options, Diagnostics& diag) {
   ReadOptions ro;
   Deck reference = ReadDeck(par.user_file, ro, diag);
   if (diag.HasErrors()) return std::nullopt;
   if (reference.documents.size() != 2) {
-    diag.Error({par.user_file, 0}, "the reference user file must include exactly one include file (the _inc.xml), it has " +
-                                       std::to_string(reference.documents.size() - 1));
+    diag.Error(
+        {par.user_file, 0},
+        "the reference user file must include exactly one include file (the _inc.xml), it has " +
+            std::to_string(reference.documents.size() - 1));
     return std::nullopt;
   }
   // The reference as measured: its masses per part, its ground level, its dimensions.
@@ -1168,8 +1241,9 @@ std::optional<ScaleResult> ScaleModel(const ParModel& par, const Target& target,
   for (const auto& [key, v] : ref_measured) {
     const double stated = par.reference.at(key);
     if (std::abs(v / stated - 1) > 0.02) {
-      r.notes.push_back("the reference model measures " + key + " = " + FormatNumber(v) + " where the .par states " +
-                        FormatNumber(stated) + " (its surfaces are contact surfaces, not skin): the factors use the "
+      r.notes.push_back("the reference model measures " + key + " = " + FormatNumber(v) +
+                        " where the .par states " + FormatNumber(stated) +
+                        " (its surfaces are contact surfaces, not skin): the factors use the "
                         "stated values, the fit and the report the measured change");
     }
   }
@@ -1196,9 +1270,11 @@ std::optional<ScaleResult> ScaleModel(const ParModel& par, const Target& target,
   auto normalise_mass = [&](std::vector<PartFactors>& fs) {
     if (!fit_mass) return;
     double m = 0;
-    for (size_t p = 0; p < np; ++p) m += r.part_mass_ref[p] * fs[p].geometry[0] * fs[p].geometry[1] * fs[p].geometry[2];
+    for (size_t p = 0; p < np; ++p)
+      m += r.part_mass_ref[p] * fs[p].geometry[0] * fs[p].geometry[1] * fs[p].geometry[2];
     const double k = target.values.at("weight") / m;
-    for (size_t p = 0; p < np; ++p) fs[p].mass = k * fs[p].geometry[0] * fs[p].geometry[1] * fs[p].geometry[2];
+    for (size_t p = 0; p < np; ++p)
+      fs[p].mass = k * fs[p].geometry[0] * fs[p].geometry[1] * fs[p].geometry[2];
   };
   normalise_mass(f);
   auto trial = Apply(par, reference, f, target, ground, diag);
@@ -1225,7 +1301,8 @@ std::optional<ScaleResult> ScaleModel(const ParModel& par, const Target& target,
         if (!t1) return std::nullopt;
         const double slope = (t1->measured.at(m.dimension) - a0) / 0.01;
         if (std::abs(slope) < 1e-9) {
-          diag.Error({par.path, m.line}, "MEASURE '" + m.dimension + "': its ADJUST parts do not change it");
+          diag.Error({par.path, m.line},
+                     "MEASURE '" + m.dimension + "': its ADJUST parts do not change it");
           return std::nullopt;
         }
         const double step = std::clamp((goal - a0) / slope, -0.5, 1.0);
@@ -1253,11 +1330,13 @@ std::optional<ScaleResult> ScaleModel(const ParModel& par, const Target& target,
   // The files say where they come from (the reference's header comment is replaced).
   for (Document& doc : trial->deck.documents) {
     const bool usr = &doc == &trial->deck.documents[0];
-    const std::string text = std::string("\n  ") + (usr ? "User file" : "Include file") + " of a scaled model: generated by manikin-scale from " +
-                             par.path + "\n  with the target " + target.source +
+    const std::string text = std::string("\n  ") + (usr ? "User file" : "Include file") +
+                             " of a scaled model: generated by manikin-scale from " + par.path +
+                             "\n  with the target " + target.source +
                              ". Regenerate it (docs/tools/manikin-scale.md); do not edit.\n";
-    auto it = std::find_if(doc.node.children.begin(), doc.node.children.end(),
-                           [](const Node& n) { return n.kind == NodeKind::kComment || n.kind == NodeKind::kElement; });
+    auto it = std::find_if(doc.node.children.begin(), doc.node.children.end(), [](const Node& n) {
+      return n.kind == NodeKind::kComment || n.kind == NodeKind::kElement;
+    });
     if (it != doc.node.children.end() && it->kind == NodeKind::kComment) {
       it->text = text;
     } else {
@@ -1307,18 +1386,21 @@ std::optional<ScaleResult> ScaleModel(const ParModel& par, const Target& target,
 
 namespace manikin::scale {
 
-std::optional<Document> ScaleScenario(const ScaleResult& r, const std::string& reference_inc, const Deck& scenario,
-                                      const std::string& inc_name, Diagnostics& diag) {
+std::optional<Document> ScaleScenario(const ScaleResult& r, const std::string& reference_inc,
+                                      const Deck& scenario, const std::string& inc_name,
+                                      Diagnostics& diag) {
   // What the scaled user file says: DEFINE values and the translations of INITIAL.JOINT_POS.
   std::map<std::string, std::string> defines;
   std::map<std::string, std::map<std::string, std::string>> translations;
   std::function<void(const Node&)> collect = [&](const Node& n) {
     for (const Node& c : n.children) {
       if (c.kind != NodeKind::kElement) continue;
-      if (c.name == "DEFINE") defines[std::string(c.Value("VAR_NAME"))] = std::string(c.Value("VALUE"));
+      if (c.name == "DEFINE")
+        defines[std::string(c.Value("VAR_NAME"))] = std::string(c.Value("VALUE"));
       if (c.name == "INITIAL.JOINT_POS") {
         for (const char* d : {"D1", "D2", "D3"}) {
-          if (c.Has(d)) translations[std::string(Trim(c.Value("JOINT")))][d] = std::string(c.Value(d));
+          if (c.Has(d))
+            translations[std::string(Trim(c.Value("JOINT")))][d] = std::string(c.Value(d));
         }
       }
       collect(c);
@@ -1333,7 +1415,9 @@ std::optional<Document> ScaleScenario(const ScaleResult& r, const std::string& r
     bool holds = in_system;
     if (!holds && n.name.rfind("SYSTEM.", 0) == 0) {
       for (const Node& c : n.children) {
-        if (c.kind == NodeKind::kElement && c.name == "INCLUDE" && FileName(std::string(c.Value("FILE"))) == FileName(reference_inc)) holds = true;
+        if (c.kind == NodeKind::kElement && c.name == "INCLUDE" &&
+            FileName(std::string(c.Value("FILE"))) == FileName(reference_inc))
+          holds = true;
       }
     }
     for (Node& c : n.children) {
@@ -1360,13 +1444,15 @@ std::optional<Document> ScaleScenario(const ScaleResult& r, const std::string& r
   };
   patch(out.node, false);
   if (replaced != 1) {
-    diag.Error({scenario.main().path, 0}, "the scenario must include the reference model's " + FileName(reference_inc) +
-                                              " exactly once; it does " + std::to_string(replaced) + " times");
+    diag.Error({scenario.main().path, 0}, "the scenario must include the reference model's " +
+                                              FileName(reference_inc) + " exactly once; it does " +
+                                              std::to_string(replaced) + " times");
     return std::nullopt;
   }
   if (other_include) {
-    diag.Error({scenario.main().path, 0}, "the scenario includes other files: only the model's include is replaced, "
-                                          "write the others into the scenario");
+    diag.Error({scenario.main().path, 0},
+               "the scenario includes other files: only the model's include is replaced, "
+               "write the others into the scenario");
     return std::nullopt;
   }
   return out;

@@ -23,6 +23,8 @@ inline std::string DeckNumber(double v) {
 }
 
 // The file name of a path, without its directory.
-inline std::string FileName(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+inline std::string FileName(const std::string& path) {
+  return std::filesystem::path(path).filename().string();
+}
 
 }  // namespace manikin::scale

@@ -16,8 +16,10 @@
 
 namespace manikin::scale {
 
-extern const char* const kRegressionAdultCsv;  // scale_data.cc (models/scaling/regression_adult.csv)
-extern const char* const kRegressionChildCsv;  // scale_data.cc (models/scaling/regression_child.csv)
+extern const char* const
+    kRegressionAdultCsv;  // scale_data.cc (models/scaling/regression_adult.csv)
+extern const char* const
+    kRegressionChildCsv;  // scale_data.cc (models/scaling/regression_child.csv)
 
 namespace {
 using DK = DimensionKind;
@@ -27,41 +29,72 @@ const std::vector<DimensionDef>& Dimensions() {
   // Definitions are ours, written after the survey conventions of ANSUR II (Gordon et al.
   // 2014, NATICK/TR-15/007) and the GEBOD dimension list; docs/anthropometry.md.
   static const std::vector<DimensionDef> kDims = {
-      {1, "weight", "Weight", DK::kMass, "Body mass in light clothing (the model's total mass, shoes included)"},
-      {2, "stature", "Standing Height", DK::kHeight, "Floor to the top of the head, standing erect, head in the Frankfort plane"},
+      {1, "weight", "Weight", DK::kMass,
+       "Body mass in light clothing (the model's total mass, shoes included)"},
+      {2, "stature", "Standing Height", DK::kHeight,
+       "Floor to the top of the head, standing erect, head in the Frankfort plane"},
       {3, "shoulder_height", "Shoulder Height", DK::kHeight, "Floor to the acromion, standing"},
       {4, "armpit_height", "Armpit Height", DK::kHeight, "Floor to the armpit fold, standing"},
       {5, "waist_height", "Waist Height", DK::kHeight, "Floor to the waist at the navel, standing"},
-      {6, "seated_height", "Seated Height", DK::kHeight, "Seat surface to the top of the head, sitting erect"},
-      {7, "head_length", "Head Length", DK::kDepth, "Brow ridge (glabella) to the back of the head, greatest length"},
-      {8, "head_breadth", "Head Breadth", DK::kBreadth, "Greatest breadth of the head above the ears"},
-      {9, "head_height", "Head to Chin Height", DK::kLength, "Top of the head to the bottom of the chin (menton)"},
-      {10, "neck_circumference", "Neck Circumference", DK::kCircumference, "Neck girth just below the larynx"},
-      {11, "shoulder_breadth_biacromial", "Shoulder Breadth, Biacromial", DK::kBreadth, "Acromion to acromion, bony shoulder breadth"},
-      {12, "chest_depth", "Chest Depth", DK::kDepth, "Horizontal depth of the chest at nipple level"},
-      {13, "chest_breadth", "Chest Breadth", DK::kBreadth, "Horizontal breadth of the chest at nipple level"},
+      {6, "seated_height", "Seated Height", DK::kHeight,
+       "Seat surface to the top of the head, sitting erect"},
+      {7, "head_length", "Head Length", DK::kDepth,
+       "Brow ridge (glabella) to the back of the head, greatest length"},
+      {8, "head_breadth", "Head Breadth", DK::kBreadth,
+       "Greatest breadth of the head above the ears"},
+      {9, "head_height", "Head to Chin Height", DK::kLength,
+       "Top of the head to the bottom of the chin (menton)"},
+      {10, "neck_circumference", "Neck Circumference", DK::kCircumference,
+       "Neck girth just below the larynx"},
+      {11, "shoulder_breadth_biacromial", "Shoulder Breadth, Biacromial", DK::kBreadth,
+       "Acromion to acromion, bony shoulder breadth"},
+      {12, "chest_depth", "Chest Depth", DK::kDepth,
+       "Horizontal depth of the chest at nipple level"},
+      {13, "chest_breadth", "Chest Breadth", DK::kBreadth,
+       "Horizontal breadth of the chest at nipple level"},
       {14, "waist_depth", "Waist Depth", DK::kDepth, "Horizontal depth of the torso at the navel"},
-      {15, "waist_breadth", "Waist Breadth", DK::kBreadth, "Horizontal breadth of the torso at the navel"},
-      {16, "buttock_depth", "Buttock Depth", DK::kDepth, "Horizontal depth at the greatest protrusion of the buttocks, standing"},
-      {17, "hip_breadth", "Hip Breadth, Standing", DK::kBreadth, "Greatest breadth across the hips, standing"},
-      {18, "shoulder_elbow_length", "Shoulder to Elbow Length", DK::kLength, "Acromion to the underside of the elbow, upper arm hanging, elbow at 90 degrees"},
-      {19, "forearm_hand_length", "Forearm-Hand Length", DK::kLength, "Back of the elbow to the tip of the middle finger, elbow at 90 degrees"},
-      {20, "biceps_circumference", "Biceps Circumference", DK::kCircumference, "Girth of the upper arm at the biceps"},
-      {21, "elbow_circumference", "Elbow Circumference", DK::kCircumference, "Girth around the elbow"},
-      {22, "forearm_circumference", "Forearm Circumference", DK::kCircumference, "Greatest girth of the forearm"},
-      {23, "wrist_circumference", "Wrist Circumference", DK::kCircumference, "Girth of the wrist at the styloid processes"},
-      {24, "knee_height_sitting", "Knee Height, Seated", DK::kHeight, "Floor to the top of the knee, sitting with thighs horizontal and feet flat"},
-      {25, "thigh_circumference", "Thigh Circumference", DK::kCircumference, "Girth of the thigh just below the buttock fold"},
-      {26, "upper_leg_circumference", "Upper Leg Circumference", DK::kCircumference, "Girth of the thigh at mid-thigh"},
-      {27, "knee_circumference", "Knee Circumference", DK::kCircumference, "Girth of the knee at mid-patella"},
-      {28, "calf_circumference", "Calf Circumference", DK::kCircumference, "Greatest girth of the calf"},
-      {29, "ankle_circumference", "Ankle Circumference", DK::kCircumference, "Least girth of the leg above the ankle bones"},
-      {30, "ankle_height", "Ankle Height, Outside", DK::kHeight, "Floor to the outer ankle bone (lateral malleolus)"},
-      {31, "foot_breadth", "Foot Breadth", DK::kBreadth, "Greatest horizontal breadth of the foot, standing"},
-      {32, "foot_length", "Foot Length", DK::kDepth, "Back of the heel to the tip of the longest toe, standing"},
-      {33, "shoulder_breadth", "Shoulder Breadth", DK::kBreadth, "Greatest breadth across the shoulders (deltoid muscles), standing; seed Table 5.1"},
-      {34, "buttock_knee_length", "Buttock-Knee Length", DK::kDepth, "Back of the buttocks to the front of the knee, sitting"},
-      {35, "hip_breadth_sitting", "Hip Breadth, Sitting", DK::kBreadth, "Greatest breadth across the hips or thighs, sitting"},
+      {15, "waist_breadth", "Waist Breadth", DK::kBreadth,
+       "Horizontal breadth of the torso at the navel"},
+      {16, "buttock_depth", "Buttock Depth", DK::kDepth,
+       "Horizontal depth at the greatest protrusion of the buttocks, standing"},
+      {17, "hip_breadth", "Hip Breadth, Standing", DK::kBreadth,
+       "Greatest breadth across the hips, standing"},
+      {18, "shoulder_elbow_length", "Shoulder to Elbow Length", DK::kLength,
+       "Acromion to the underside of the elbow, upper arm hanging, elbow at 90 degrees"},
+      {19, "forearm_hand_length", "Forearm-Hand Length", DK::kLength,
+       "Back of the elbow to the tip of the middle finger, elbow at 90 degrees"},
+      {20, "biceps_circumference", "Biceps Circumference", DK::kCircumference,
+       "Girth of the upper arm at the biceps"},
+      {21, "elbow_circumference", "Elbow Circumference", DK::kCircumference,
+       "Girth around the elbow"},
+      {22, "forearm_circumference", "Forearm Circumference", DK::kCircumference,
+       "Greatest girth of the forearm"},
+      {23, "wrist_circumference", "Wrist Circumference", DK::kCircumference,
+       "Girth of the wrist at the styloid processes"},
+      {24, "knee_height_sitting", "Knee Height, Seated", DK::kHeight,
+       "Floor to the top of the knee, sitting with thighs horizontal and feet flat"},
+      {25, "thigh_circumference", "Thigh Circumference", DK::kCircumference,
+       "Girth of the thigh just below the buttock fold"},
+      {26, "upper_leg_circumference", "Upper Leg Circumference", DK::kCircumference,
+       "Girth of the thigh at mid-thigh"},
+      {27, "knee_circumference", "Knee Circumference", DK::kCircumference,
+       "Girth of the knee at mid-patella"},
+      {28, "calf_circumference", "Calf Circumference", DK::kCircumference,
+       "Greatest girth of the calf"},
+      {29, "ankle_circumference", "Ankle Circumference", DK::kCircumference,
+       "Least girth of the leg above the ankle bones"},
+      {30, "ankle_height", "Ankle Height, Outside", DK::kHeight,
+       "Floor to the outer ankle bone (lateral malleolus)"},
+      {31, "foot_breadth", "Foot Breadth", DK::kBreadth,
+       "Greatest horizontal breadth of the foot, standing"},
+      {32, "foot_length", "Foot Length", DK::kDepth,
+       "Back of the heel to the tip of the longest toe, standing"},
+      {33, "shoulder_breadth", "Shoulder Breadth", DK::kBreadth,
+       "Greatest breadth across the shoulders (deltoid muscles), standing; seed Table 5.1"},
+      {34, "buttock_knee_length", "Buttock-Knee Length", DK::kDepth,
+       "Back of the buttocks to the front of the knee, sitting"},
+      {35, "hip_breadth_sitting", "Hip Breadth, Sitting", DK::kBreadth,
+       "Greatest breadth across the hips or thighs, sitting"},
   };
   return kDims;
 }
@@ -77,17 +110,21 @@ std::string_view DimensionUnit(const DimensionDef& d) { return d.kind == DK::kMa
 
 const std::vector<std::string_view>& PartNames() {
   static const std::vector<std::string_view> kParts = {
-      "Head", "Neck", "Shoulder", "Thorax", "Abdomen", "Lumbar", "Pelvis",
-      "UpperArm", "LowerArm", "Hand", "UpperLeg", "LowerLeg", "Foot", "Shoe"};
+      "Head",     "Neck",     "Shoulder", "Thorax",   "Abdomen",  "Lumbar", "Pelvis",
+      "UpperArm", "LowerArm", "Hand",     "UpperLeg", "LowerLeg", "Foot",   "Shoe"};
   return kParts;
 }
 
 std::string_view TargetOriginName(TargetOrigin o) {
   switch (o) {
-    case TargetOrigin::kGiven: return "given";
-    case TargetOrigin::kRegression: return "regression";
-    case TargetOrigin::kEstimated: return "estimated";
-    case TargetOrigin::kReference: return "reference";
+    case TargetOrigin::kGiven:
+      return "given";
+    case TargetOrigin::kRegression:
+      return "regression";
+    case TargetOrigin::kEstimated:
+      return "estimated";
+    case TargetOrigin::kReference:
+      return "reference";
   }
   return "?";
 }
@@ -200,7 +237,8 @@ std::optional<ParModel> ReadParModel(const std::string& path, Diagnostics& diag)
   par.path = path;
   const std::string usr(root.Value("USER_FILE"));
   if (usr.empty()) err(root.line, "USER_FILE is missing (the reference _usr.xml)");
-  par.user_file = (std::filesystem::path(path).parent_path() / usr).string();  // an absolute USER_FILE stays
+  par.user_file =
+      (std::filesystem::path(path).parent_path() / usr).string();  // an absolute USER_FILE stays
   par.model_name = std::string(root.Value("MODEL_NAME"));
   par.sex = std::string(root.Value("SEX"));
   if (par.sex != "M" && par.sex != "F") err(root.line, "SEX '" + par.sex + "' is not M or F");
@@ -213,14 +251,16 @@ std::optional<ParModel> ReadParModel(const std::string& path, Diagnostics& diag)
       const std::string key(n.Value("KEY"));
       const DimensionDef* def = FindDimension(key);
       if (!def) {
-        err(n.line, "DIMENSION KEY '" + key + "' is not one of the 35 dimensions (docs/anthropometry.md)");
+        err(n.line,
+            "DIMENSION KEY '" + key + "' is not one of the 35 dimensions (docs/anthropometry.md)");
         continue;
       }
       const auto v = ParseNumber(Trim(n.Value("VALUE")));
       const auto si = v ? ToSi(*v, Trim(n.Value("UNIT")), def->kind) : std::nullopt;
       if (!v || !si || !(*si > 0)) {
-        err(n.line, "DIMENSION '" + key + "': VALUE '" + std::string(n.Value("VALUE")) + "' UNIT '" +
-                        std::string(n.Value("UNIT")) + "' is not a positive value in kg, g, lb, N, m, cm, mm or in");
+        err(n.line, "DIMENSION '" + key + "': VALUE '" + std::string(n.Value("VALUE")) +
+                        "' UNIT '" + std::string(n.Value("UNIT")) +
+                        "' is not a positive value in kg, g, lb, N, m, cm, mm or in");
         continue;
       }
       if (par.reference.count(key)) err(n.line, "DIMENSION '" + key + "' is given twice");
@@ -268,7 +308,8 @@ std::optional<ParModel> ReadParModel(const std::string& path, Diagnostics& diag)
       measure_nodes.push_back(&n);
     } else if (n.name == "JOINT_PART") {
       const std::string part(n.Value("PART"));
-      if (PartIndex(part) < 0) err(n.line, "JOINT_PART PART '" + part + "' is not a part: " + PartList());
+      if (PartIndex(part) < 0)
+        err(n.line, "JOINT_PART PART '" + part + "' is not a part: " + PartList());
       par.joint_part[std::string(n.Value("JOINT"))] = part;
     } else if (n.name == "GROUND") {
       par.ground_joint = std::string(n.Value("JOINT"));
@@ -301,16 +342,19 @@ std::optional<ParModel> ReadParModel(const std::string& path, Diagnostics& diag)
     m.top = Words(n->Value("TOP"));
     m.bottom = Words(n->Value("BOTTOM"));
     m.surfaces = Words(n->Value("SURFACES"));
-    if (!FindDimension(m.dimension)) err(n->line, "MEASURE DIMENSION '" + m.dimension + "' is not a dimension key");
+    if (!FindDimension(m.dimension))
+      err(n->line, "MEASURE DIMENSION '" + m.dimension + "' is not a dimension key");
     const bool two = m.type == "HEIGHT" || m.type == "LENGTH_X";
     const bool one = m.type == "BREADTH" || m.type == "DEPTH";
     if (!two && !one && m.type != "MASS") {
       err(n->line, "MEASURE TYPE '" + m.type + "' is not HEIGHT, LENGTH_X, BREADTH, DEPTH or MASS");
     }
-    if (two && (m.top.empty() || m.bottom.empty())) err(n->line, "MEASURE " + m.type + " needs TOP and BOTTOM surfaces");
+    if (two && (m.top.empty() || m.bottom.empty()))
+      err(n->line, "MEASURE " + m.type + " needs TOP and BOTTOM surfaces");
     if (one && m.surfaces.empty()) err(n->line, "MEASURE " + m.type + " needs SURFACES");
     if (!m.posture.empty() &&
-        std::none_of(par.postures.begin(), par.postures.end(), [&](const PostureSpec& p) { return p.name == m.posture; })) {
+        std::none_of(par.postures.begin(), par.postures.end(),
+                     [&](const PostureSpec& p) { return p.name == m.posture; })) {
       err(n->line, "MEASURE POSTURE '" + m.posture + "' is not a POSTURE of this file");
     }
     for (const std::string& w : Words(n->Value("ADJUST"))) {
@@ -343,26 +387,33 @@ std::optional<Target> ReadTargetFile(const std::string& path, Diagnostics& diag)
       (*rows)[0].cells[1] != "value" || (*rows)[0].cells[2] != "unit") {
     diag.Error({path, rows->empty() ? 0 : (*rows)[0].line},
                rows->empty() ? std::string("the file has no header line 'dimension,value,unit'")
-                             : "the header is '" + JoinCells((*rows)[0].cells) + "', expected 'dimension,value,unit[,source]'");
+                             : "the header is '" + JoinCells((*rows)[0].cells) +
+                                   "', expected 'dimension,value,unit[,source]'");
     return std::nullopt;
   }
   for (size_t i = 1; i < rows->size(); ++i) {
     const int line = (*rows)[i].line;
     const std::vector<std::string>& cells = (*rows)[i].cells;
     if (cells[0] == "name") {
-      if (cells.size() < 2 || cells[1].empty()) diag.Error({path, line}, "'name' needs the model's system name");
-      else t.model_name = cells[1];
+      if (cells.size() < 2 || cells[1].empty())
+        diag.Error({path, line}, "'name' needs the model's system name");
+      else
+        t.model_name = cells[1];
       continue;
     }
     if (cells[0] == "sex") {
-      if (cells.size() < 2 || (cells[1] != "M" && cells[1] != "F")) diag.Error({path, line}, "'sex' needs M or F");
-      else t.sex = cells[1];
+      if (cells.size() < 2 || (cells[1] != "M" && cells[1] != "F"))
+        diag.Error({path, line}, "'sex' needs M or F");
+      else
+        t.sex = cells[1];
       continue;
     }
     if (cells[0] == "age") {
       const auto v = cells.size() >= 2 ? ParseNumber(cells[1]) : std::nullopt;
-      if (!v || !(*v >= 0 && *v < 120)) diag.Error({path, line}, "'age' needs an age in years (0 .. 120)");
-      else t.age = *v;
+      if (!v || !(*v >= 0 && *v < 120))
+        diag.Error({path, line}, "'age' needs an age in years (0 .. 120)");
+      else
+        t.age = *v;
       continue;
     }
     if (cells[0] == "define") {
@@ -374,15 +425,20 @@ std::optional<Target> ReadTargetFile(const std::string& path, Diagnostics& diag)
       const auto v = ParseNumber(cells[2]);
       const std::string& u = cells[3];
       double f = 1.0;
-      if (u == "N" || u == "N*m" || u == "Nm" || u == "m" || u == "kg" || u == "s" || u == "") f = 1.0;
-      else if (u == "kN" || u == "kN*m") f = 1e3;
-      else if (u == "mm") f = 1e-3;
+      if (u == "N" || u == "N*m" || u == "Nm" || u == "m" || u == "kg" || u == "s" || u == "")
+        f = 1.0;
+      else if (u == "kN" || u == "kN*m")
+        f = 1e3;
+      else if (u == "mm")
+        f = 1e-3;
       else {
-        diag.Error({path, line}, "define '" + cells[1] + "': unit '" + u + "' is not N, kN, N*m, kN*m, m, mm, kg or s");
+        diag.Error({path, line}, "define '" + cells[1] + "': unit '" + u +
+                                     "' is not N, kN, N*m, kN*m, m, mm, kg or s");
         continue;
       }
       if (!v) {
-        diag.Error({path, line}, "define '" + cells[1] + "': value '" + cells[2] + "' is not a number");
+        diag.Error({path, line},
+                   "define '" + cells[1] + "': value '" + cells[2] + "' is not a number");
         continue;
       }
       t.defines[cells[1]] = *v * f;
@@ -392,7 +448,8 @@ std::optional<Target> ReadTargetFile(const std::string& path, Diagnostics& diag)
     }
     const DimensionDef* def = FindDimension(cells[0]);
     if (!def) {
-      diag.Error({path, line}, "'" + cells[0] + "' is not one of the 35 dimension keys (docs/anthropometry.md)");
+      diag.Error({path, line},
+                 "'" + cells[0] + "' is not one of the 35 dimension keys (docs/anthropometry.md)");
       continue;
     }
     if (cells.size() < 3) {
@@ -431,8 +488,10 @@ std::optional<Target> ReadFactorFile(const std::string& path, Diagnostics& diag)
   const std::vector<std::string> want = {"part", "depth", "breadth", "length", "mass"};
   if (rows->empty() || (*rows)[0].cells != want) {
     diag.Error({path, rows->empty() ? 0 : (*rows)[0].line},
-               rows->empty() ? std::string("the file has no header line 'part,depth,breadth,length,mass'")
-                             : "the header is '" + JoinCells((*rows)[0].cells) + "', expected 'part,depth,breadth,length,mass'");
+               rows->empty()
+                   ? std::string("the file has no header line 'part,depth,breadth,length,mass'")
+                   : "the header is '" + JoinCells((*rows)[0].cells) +
+                         "', expected 'part,depth,breadth,length,mass'");
     return std::nullopt;
   }
   for (size_t i = 1; i < rows->size(); ++i) {
@@ -444,7 +503,8 @@ std::optional<Target> ReadFactorFile(const std::string& path, Diagnostics& diag)
       continue;
     }
     if (cells.size() != 5) {
-      diag.Error({path, line}, "part '" + cells[0] + "' needs 4 factors (depth, breadth, length, mass), has " +
+      diag.Error({path, line}, "part '" + cells[0] +
+                                   "' needs 4 factors (depth, breadth, length, mass), has " +
                                    std::to_string(cells.size() - 1));
       continue;
     }
@@ -453,7 +513,8 @@ std::optional<Target> ReadFactorFile(const std::string& path, Diagnostics& diag)
     for (int k = 0; k < 4; ++k) {
       const auto v = ParseNumber(cells[k + 1]);
       if (!v || !(*v > 0) || !std::isfinite(*v)) {
-        diag.Error({path, line}, "part '" + cells[0] + "': factor '" + cells[k + 1] + "' must be a number > 0");
+        diag.Error({path, line},
+                   "part '" + cells[0] + "': factor '" + cells[k + 1] + "' must be a number > 0");
         ok = false;
       } else if (*v < 0.1 || *v > 10) {
         diag.Error({path, line}, "part '" + cells[0] + "': factor " + cells[k + 1] +
@@ -469,7 +530,9 @@ std::optional<Target> ReadFactorFile(const std::string& path, Diagnostics& diag)
     t.factors[p].mass = f[3];
   }
   for (size_t p = 0; p < seen.size(); ++p) {
-    if (!seen[p]) diag.Error({path, 0}, "part '" + std::string(PartNames()[p]) + "' has no factors (all 14 are needed)");
+    if (!seen[p])
+      diag.Error({path, 0},
+                 "part '" + std::string(PartNames()[p]) + "' has no factors (all 14 are needed)");
   }
   if (diag.error_count() > errors0) return std::nullopt;
   return t;
@@ -485,11 +548,13 @@ bool PlausibleStatureAndWeight(double h, const SourceLoc& h_at, double w, const 
                                const std::string& option, Diagnostics& diag) {
   bool ok = true;
   if (!(h > 0.5 && h < 2.5)) {
-    diag.Error(h_at, option + "stature " + FormatNumber(h) + " m is outside plausible human statures (0.5 .. 2.5 m)");
+    diag.Error(h_at, option + "stature " + FormatNumber(h) +
+                         " m is outside plausible human statures (0.5 .. 2.5 m)");
     ok = false;
   }
   if (!(w > 5 && w < 250)) {
-    diag.Error(w_at, option + "weight " + FormatNumber(w) + " kg is outside plausible human weights (5 .. 250 kg)");
+    diag.Error(w_at, option + "weight " + FormatNumber(w) +
+                         " kg is outside plausible human weights (5 .. 250 kg)");
     ok = false;
   }
   return ok;
@@ -553,12 +618,14 @@ std::optional<Target> RegressionTarget(const RegressionInput& in, Diagnostics& d
     diag.Error(here, "--sex '" + in.sex + "' is not M or F");
     return std::nullopt;
   }
-  if (!PlausibleStatureAndWeight(in.stature, here, in.weight, here, "--", diag)) return std::nullopt;
+  if (!PlausibleStatureAndWeight(in.stature, here, in.weight, here, "--", diag))
+    return std::nullopt;
   Target t;
   t.mode = Target::Mode::kRegression;
   t.sex = in.sex;
   t.age = in.age;
-  t.source = "regression " + in.sex + " " + FormatNumber(in.stature) + " m " + FormatNumber(in.weight) + " kg";
+  t.source = "regression " + in.sex + " " + FormatNumber(in.stature) + " m " +
+             FormatNumber(in.weight) + " kg";
   t.values["stature"] = in.stature;
   t.values["weight"] = in.weight;
   t.origin["stature"] = t.origin["weight"] = TargetOrigin::kGiven;
@@ -566,29 +633,37 @@ std::optional<Target> RegressionTarget(const RegressionInput& in, Diagnostics& d
   const bool child = in.age && *in.age < 17;
   if (child) {
     t.source += " age " + FormatNumber(*in.age) + " y";
-    diag.Warning(here, "age " + FormatNumber(*in.age) +
-                           " y: the child regression (Snyder et al. 1977) predicts only seated height, knee height, "
-                           "buttock-knee length, forearm-hand length and foot length; the other dimensions are "
-                           "estimated from stature and weight. Child targets from a regression are less reliable "
-                           "(seed 2.1): give the child's measured anthropometry with --anthropometry where known");
+    diag.Warning(
+        here,
+        "age " + FormatNumber(*in.age) +
+            " y: the child regression (Snyder et al. 1977) predicts only seated height, knee "
+            "height, "
+            "buttock-knee length, forearm-hand length and foot length; the other dimensions are "
+            "estimated from stature and weight. Child targets from a regression are less reliable "
+            "(seed 2.1): give the child's measured anthropometry with --anthropometry where known");
   }
   for (const RegressionRow& r : RegressionRows(child)) {
     if (r.sex != in.sex) continue;
     if (!range_warned) {
       range_warned = true;
       if (child && (*in.age < r.age_min || *in.age > r.age_max)) {
-        diag.Warning(here, "age " + FormatNumber(*in.age) + " y lies outside the child data (" + FormatNumber(r.age_min) +
-                               " .. " + FormatNumber(r.age_max) + " y): the predicted dimensions are extrapolated");
+        diag.Warning(here, "age " + FormatNumber(*in.age) + " y lies outside the child data (" +
+                               FormatNumber(r.age_min) + " .. " + FormatNumber(r.age_max) +
+                               " y): the predicted dimensions are extrapolated");
       }
-      if (in.stature < r.h_min || in.stature > r.h_max || in.weight < r.w_min || in.weight > r.w_max) {
-        diag.Warning(here, "stature " + FormatNumber(in.stature) + " m, weight " + FormatNumber(in.weight) +
-                               " kg lies outside the data the regression was fitted on (" + in.sex + ": " +
-                               FormatNumber(r.h_min) + " .. " + FormatNumber(r.h_max) + " m, " + FormatNumber(r.w_min) +
-                               " .. " + FormatNumber(r.w_max) + " kg): the predicted dimensions are extrapolated");
+      if (in.stature < r.h_min || in.stature > r.h_max || in.weight < r.w_min ||
+          in.weight > r.w_max) {
+        diag.Warning(here, "stature " + FormatNumber(in.stature) + " m, weight " +
+                               FormatNumber(in.weight) +
+                               " kg lies outside the data the regression was fitted on (" + in.sex +
+                               ": " + FormatNumber(r.h_min) + " .. " + FormatNumber(r.h_max) +
+                               " m, " + FormatNumber(r.w_min) + " .. " + FormatNumber(r.w_max) +
+                               " kg): the predicted dimensions are extrapolated");
       }
       const double bmi = in.weight / (in.stature * in.stature);
       if (!child && (bmi < 16 || bmi > 43)) {
-        diag.Warning(here, "BMI " + FormatNumber(bmi) + " kg/m^2 is outside the fitted data (about 16 .. 43)");
+        diag.Warning(here, "BMI " + FormatNumber(bmi) +
+                               " kg/m^2 is outside the fitted data (about 16 .. 43)");
       }
     }
     t.values[r.key] = r.b0 + r.b1 * in.stature + r.b2 * in.weight + (child ? r.b3 * *in.age : 0.0);
@@ -608,7 +683,9 @@ bool FillTarget(const ParModel& par, Target& target, Diagnostics& diag) {
   if (target.mode == Target::Mode::kFactors) return true;
   const double h_ref = par.reference.at("stature"), w_ref = par.reference.at("weight");
   if (!target.values.count("stature") || !target.values.count("weight")) {
-    diag.Error(loc, "the target needs at least 'stature' and 'weight' (the other dimensions can be estimated)");
+    diag.Error(
+        loc,
+        "the target needs at least 'stature' and 'weight' (the other dimensions can be estimated)");
     return false;
   }
   const double h = target.values.at("stature"), w = target.values.at("weight");
@@ -634,7 +711,8 @@ bool FillTarget(const ParModel& par, Target& target, Diagnostics& diag) {
     const std::string key(d.key);
     // What stature and weight alone give: heights and lengths with stature, breadths,
     // depths and girths with sqrt(weight / stature).
-    const double estimate = par.reference.at(key) * (d.kind == DK::kHeight || d.kind == DK::kLength ? r_len : r_girth);
+    const double estimate =
+        par.reference.at(key) * (d.kind == DK::kHeight || d.kind == DK::kLength ? r_len : r_girth);
     if (!target.values.count(key)) {
       target.values[key] = estimate;
       target.origin[key] = TargetOrigin::kEstimated;
@@ -643,8 +721,9 @@ bool FillTarget(const ParModel& par, Target& target, Diagnostics& diag) {
     // Plausible: no length above the stature, and within a factor of 4 of the estimate.
     const double v = target.values.at(key);
     if (d.kind != DK::kMass && (!(v > 0) || v > h || v < estimate / 4 || v > estimate * 4)) {
-      diag.Error(at(key), "'" + key + "' = " + FormatNumber(v) + " m is not plausible for a body of " + FormatNumber(h) +
-                              " m and " + FormatNumber(w) + " kg (about " + FormatNumber(estimate) +
+      diag.Error(at(key), "'" + key + "' = " + FormatNumber(v) +
+                              " m is not plausible for a body of " + FormatNumber(h) + " m and " +
+                              FormatNumber(w) + " kg (about " + FormatNumber(estimate) +
                               " m expected; check the unit)");
       ok = false;
     }

@@ -27,7 +27,8 @@ double MaxSlope(const std::optional<PiecewiseLinear>& f) {
   double s = 0.0;
   const std::vector<double>& x = f->x();
   const std::vector<double>& y = f->y();
-  for (size_t i = 0; i + 1 < x.size(); ++i) s = std::max(s, std::abs((y[i + 1] - y[i]) / (x[i + 1] - x[i])));
+  for (size_t i = 0; i + 1 < x.size(); ++i)
+    s = std::max(s, std::abs((y[i + 1] - y[i]) / (x[i + 1] - x[i])));
   return s * std::abs(f->scale().y_scale / f->scale().x_scale);
 }
 
@@ -66,23 +67,28 @@ void CheckContactStability(const Model& m, Diagnostics& diag) {
       if (!(inv > 0)) continue;
       const double m_eff = 1.0 / inv;
       const LoadCharacteristic& ch = cp.characteristic;
-      const double k = std::max(MaxSlope(ch.load_function),
-                                ch.hysteresis_model == HysteresisModel::kNone ? 0.0 : ch.hysteresis_slope);
-      const double damp = ch.damping_coefficient * MaxValue(ch.damping_amplification_function, 1.0) +
-                          c.damping_coefficient * MaxValue(c.damping_amplification, 1.0);
+      const double k =
+          std::max(MaxSlope(ch.load_function),
+                   ch.hysteresis_model == HysteresisModel::kNone ? 0.0 : ch.hysteresis_slope);
+      const double damp =
+          ch.damping_coefficient * MaxValue(ch.damping_amplification_function, 1.0) +
+          c.damping_coefficient * MaxValue(c.damping_amplification, 1.0);
       const double ratio = std::max(k * dt * dt / (4.0 * m_eff), damp * dt / (2.0 * m_eff));
       if (ratio > worst) worst = ratio, k_worst = k, c_worst = damp, m_worst = m_eff;
     }
     if (m_worst == 0.0) continue;
     const double k_limit = 4.0 * m_worst / (dt * dt), c_limit = 2.0 * m_worst / dt;
     if (k_worst > k_limit) {
-      diag.Warning(c.loc, "contact '" + c.name + "': stiffness " + Num(k_worst) + " is beyond the stability limit " +
-                              Num(k_limit) + " of the time step " + Num(dt) + " s for the reduced mass " +
-                              Num(m_worst) + " kg of its lightest pair; the run may become unstable");
+      diag.Warning(c.loc, "contact '" + c.name + "': stiffness " + Num(k_worst) +
+                              " is beyond the stability limit " + Num(k_limit) +
+                              " of the time step " + Num(dt) + " s for the reduced mass " +
+                              Num(m_worst) +
+                              " kg of its lightest pair; the run may become unstable");
     }
     if (c_worst > c_limit) {
-      diag.Warning(c.loc, "contact '" + c.name + "': damping " + Num(c_worst) + " is beyond the stability limit " +
-                              Num(c_limit) + " of the time step " + Num(dt) + " s for the reduced mass " +
+      diag.Warning(c.loc, "contact '" + c.name + "': damping " + Num(c_worst) +
+                              " is beyond the stability limit " + Num(c_limit) +
+                              " of the time step " + Num(dt) + " s for the reduced mass " +
                               Num(m_worst) + " kg of its lightest pair");
     }
   }
@@ -116,7 +122,8 @@ void CheckStability(const Model& m, Diagnostics& diag) {
     loads.hysteresis = s.hysteresis;
     CalcRestraintLoads(m, s, kin, loads);
     for (size_t r = 0; r < m.restraints.size(); ++r) {
-      for (size_t k = 0; k < m.restraints[r].components.size(); ++k) J[r][k][i] = loads.restraint[r][k].rate;
+      for (size_t k = 0; k < m.restraints[r].components.size(); ++k)
+        J[r][k][i] = loads.restraint[r][k].rate;
     }
   }
 
@@ -130,21 +137,26 @@ void CheckStability(const Model& m, Diagnostics& diag) {
       if (!(inv_mass > 0)) continue;
       const double m_eff = 1.0 / inv_mass;
       const LoadCharacteristic& ch = rs.components[k].characteristic;
-      const double stiffness = std::max(MaxSlope(ch.load_function), ch.hysteresis_model == HysteresisModel::kNone
-                                                                         ? 0.0 : ch.hysteresis_slope);
-      const double damping = ch.damping_coefficient * MaxValue(ch.damping_amplification_function, 1.0) +
-                             MaxSlope(ch.damping_velocity_function) + ch.friction_load / ch.friction_velocity;
+      const double stiffness =
+          std::max(MaxSlope(ch.load_function),
+                   ch.hysteresis_model == HysteresisModel::kNone ? 0.0 : ch.hysteresis_slope);
+      const double damping =
+          ch.damping_coefficient * MaxValue(ch.damping_amplification_function, 1.0) +
+          MaxSlope(ch.damping_velocity_function) + ch.friction_load / ch.friction_velocity;
       const double k_limit = 4.0 * m_eff / (dt * dt), c_limit = 2.0 * m_eff / dt;
       const std::string what = "restraint '" + rs.name + "' component " + std::to_string(k + 1);
       if (stiffness > k_limit) {
-        diag.Warning(rs.loc, what + ": stiffness " + Num(stiffness) + " is beyond the stability limit " +
-                                 Num(k_limit) + " of the time step " + Num(dt) + " s for its effective mass " +
+        diag.Warning(rs.loc, what + ": stiffness " + Num(stiffness) +
+                                 " is beyond the stability limit " + Num(k_limit) +
+                                 " of the time step " + Num(dt) + " s for its effective mass " +
                                  Num(m_eff) + " (SI units); the run may become unstable");
       }
       if (damping > c_limit) {
-        diag.Warning(rs.loc, what + ": damping " + Num(damping) + " (with friction regularisation) is beyond the "
-                                    "stability limit " + Num(c_limit) + " of the time step " + Num(dt) +
-                                    " s for its effective mass " + Num(m_eff) + " (SI units)");
+        diag.Warning(rs.loc, what + ": damping " + Num(damping) +
+                                 " (with friction regularisation) is beyond the "
+                                 "stability limit " +
+                                 Num(c_limit) + " of the time step " + Num(dt) +
+                                 " s for its effective mass " + Num(m_eff) + " (SI units)");
       }
     }
   }

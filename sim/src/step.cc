@@ -29,7 +29,6 @@ double Pick(const Eigen::Vector3d& v, int component) {
   return v[component];
 }
 
-
 // Prescribed positions and velocities at time t override the integrated ones (accelerations
 // are prescribed through the dynamics).
 void ApplyPrescribedVelocities(const Model& m, double t, State& s) {
@@ -42,7 +41,8 @@ void ApplyPrescribedVelocities(const Model& m, double t, State& s) {
 
 void ApplyPrescribedPositions(const Model& m, double t, State& s) {
   for (const PrescribedMotion& p : m.prescribed) {
-    if (p.kind == 0 && !s.locked[m.link_joint[p.link]]) s.q[m.link_q[p.link]] = p.function.Evaluate(t);
+    if (p.kind == 0 && !s.locked[m.link_joint[p.link]])
+      s.q[m.link_q[p.link]] = p.function.Evaluate(t);
   }
 }
 
@@ -65,7 +65,8 @@ void CalcDynamics(const Model& m, const State& s, Data& d) {
   CalcSensors(m, s, d);
 }
 
-Vector6d CalcJointConstraintLoad(const Model& m, const State& s, const Data& d, JointIndex j, bool child_side) {
+Vector6d CalcJointConstraintLoad(const Model& m, const State& s, const Data& d, JointIndex j,
+                                 bool child_side) {
   const LinkIndex first = m.joint_first_link[j];
   const LinkIndex last = first + m.joint_nlinks[j] - 1;
   Vector6d f = d.f_joint[last];
@@ -85,7 +86,8 @@ Vector6d CalcJointConstraintLoad(const Model& m, const State& s, const Data& d, 
   // The reaction on the parent, in joint frame 1's axes (moment still about J2's origin).
   const LinkIndex parent = m.link_parent[first];
   const Eigen::Matrix3d R_WJ1 =
-      (parent == kWorld ? Eigen::Matrix3d::Identity() : d.kin.X_link_world[parent].R()) * m.link_X_tree[first].R();
+      (parent == kWorld ? Eigen::Matrix3d::Identity() : d.kin.X_link_world[parent].R()) *
+      m.link_X_tree[first].R();
   const Eigen::Matrix3d R_J1J2 = R_WJ1.transpose() * d.kin.X_link_world[last].R();
   Vector6d out;
   out.head<3>() = -(R_J1J2 * f.head<3>());
@@ -97,7 +99,8 @@ double CalcSensorValue(const Model& m, const State& s, const Data& d, const Sens
   switch (sn.kind) {
     case SensorKind::kJointConstraint: {
       const Vector6d f = CalcJointConstraintLoad(m, s, d, sn.joint, sn.child_side);
-      return Pick(sn.torque ? Eigen::Vector3d(f.head<3>()) : Eigen::Vector3d(f.tail<3>()), sn.component);
+      return Pick(sn.torque ? Eigen::Vector3d(f.head<3>()) : Eigen::Vector3d(f.tail<3>()),
+                  sn.component);
     }
     case SensorKind::kBody: {
       const FrameMotion fm = CalcFrameMotion(d.kin, sn.frame1);
@@ -108,12 +111,14 @@ double CalcSensorValue(const Model& m, const State& s, const Data& d, const Sens
       }
       Eigen::Vector3d alpha_W = Eigen::Vector3d::Zero(), acc_W = Eigen::Vector3d::Zero();
       if (sn.frame1.link != kWorld) {
-        // Classical accelerations from the spatial ones: a_P = a_s + w x v_O + alpha x p + w x (w x p).
+        // Classical accelerations from the spatial ones: a_P = a_s + w x v_O + alpha x p + w x (w x
+        // p).
         const LinkIndex l = sn.frame1.link;
         const Vector6d& a = d.a_link[l];
         const Vector6d& v = d.kin.v_link[l];
         const Eigen::Vector3d w = v.head<3>(), p = sn.frame1.p_LoFo_L;
-        const Eigen::Vector3d acc_L = a.tail<3>() + w.cross(v.tail<3>()) + a.head<3>().cross(p) + w.cross(w.cross(p));
+        const Eigen::Vector3d acc_L =
+            a.tail<3>() + w.cross(v.tail<3>()) + a.head<3>().cross(p) + w.cross(w.cross(p));
         const Eigen::Matrix3d R_WL = d.kin.X_link_world[l].R();
         acc_W = R_WL * acc_L;
         alpha_W = R_WL * a.head<3>();
@@ -128,26 +133,44 @@ double CalcSensorValue(const Model& m, const State& s, const Data& d, const Sens
       }
       Eigen::Vector3d x = Eigen::Vector3d::Zero();
       switch (sn.body_signal) {
-        case BodySignal::kLinPos: x = fm.p_WoFo_W; break;
-        case BodySignal::kLinDisp: x = fm.p_WoFo_W - sn.initial_position_W; break;
-        case BodySignal::kLinVel: x = fm.v_WFo_W; break;
-        case BodySignal::kLinAcc: x = acc_W; break;
-        case BodySignal::kAngVel: x = fm.w_WF_W; break;
-        case BodySignal::kAngAcc: x = alpha_W; break;
-        case BodySignal::kAngPos: break;
+        case BodySignal::kLinPos:
+          x = fm.p_WoFo_W;
+          break;
+        case BodySignal::kLinDisp:
+          x = fm.p_WoFo_W - sn.initial_position_W;
+          break;
+        case BodySignal::kLinVel:
+          x = fm.v_WFo_W;
+          break;
+        case BodySignal::kLinAcc:
+          x = acc_W;
+          break;
+        case BodySignal::kAngVel:
+          x = fm.w_WF_W;
+          break;
+        case BodySignal::kAngAcc:
+          x = alpha_W;
+          break;
+        case BodySignal::kAngPos:
+          break;
       }
       if (sn.axes == 1) x = fm.R_WF.transpose() * x;
       if (sn.axes == 2) x = CalcFrameMotion(d.kin, sn.frame2).R_WF.transpose() * x;
       return Pick(x, sn.component);
     }
     case SensorKind::kBodyRel: {
-      const FrameMotion a = CalcFrameMotion(d.kin, sn.frame1), b = CalcFrameMotion(d.kin, sn.frame2);
+      const FrameMotion a = CalcFrameMotion(d.kin, sn.frame1),
+                        b = CalcFrameMotion(d.kin, sn.frame2);
       const Eigen::Vector3d r = b.p_WoFo_W - a.p_WoFo_W, rv = b.v_WFo_W - a.v_WFo_W;
       switch (sn.rel_signal) {
-        case RelSignal::kDist: return r.norm();
-        case RelSignal::kDistVel: return r.norm() > 0 ? r.dot(rv) / r.norm() : 0.0;
-        case RelSignal::kRelPos: return Pick(r, sn.component);
-        case RelSignal::kRelVel: return Pick(rv, sn.component);
+        case RelSignal::kDist:
+          return r.norm();
+        case RelSignal::kDistVel:
+          return r.norm() > 0 ? r.dot(rv) / r.norm() : 0.0;
+        case RelSignal::kRelPos:
+          return Pick(r, sn.component);
+        case RelSignal::kRelVel:
+          return Pick(rv, sn.component);
       }
       return 0.0;
     }
@@ -157,7 +180,8 @@ double CalcSensorValue(const Model& m, const State& s, const Data& d, const Sens
 
 void CalcSensors(const Model& m, const State& s, Data& d) {
   d.sensor.resize(m.sensors.size());
-  for (size_t i = 0; i < m.sensors.size(); ++i) d.sensor[i] = CalcSensorValue(m, s, d, m.sensors[i]);
+  for (size_t i = 0; i < m.sensors.size(); ++i)
+    d.sensor[i] = CalcSensorValue(m, s, d, m.sensors[i]);
 }
 
 std::vector<JointIndex> UpdateSwitches(const Model& m, State& s, const Data& d) {
@@ -170,7 +194,9 @@ std::vector<JointIndex> UpdateSwitches(const Model& m, State& s, const Data& d) 
       const Switch& sw = m.switches[i];
       bool on = s.switch_on[i];
       switch (sw.kind) {
-        case SwitchKind::kTime: on = on || s.time >= sw.time; break;
+        case SwitchKind::kTime:
+          on = on || s.time >= sw.time;
+          break;
         case SwitchKind::kSensor: {
           if (on) break;
           const double value = d.sensor[sw.sensor];
@@ -189,7 +215,8 @@ std::vector<JointIndex> UpdateSwitches(const Model& m, State& s, const Data& d) 
               if (top >= 1) stack[top - 1] = !stack[top - 1];
             } else if (top >= 2) {
               const bool b = stack[--top];
-              stack[top - 1] = t.op == LogicToken::kAnd ? (stack[top - 1] && b) : (stack[top - 1] || b);
+              stack[top - 1] =
+                  t.op == LogicToken::kAnd ? (stack[top - 1] && b) : (stack[top - 1] || b);
             }
           }
           on = top == 1 && stack[0];
@@ -223,11 +250,14 @@ std::vector<JointIndex> UpdateSwitches(const Model& m, State& s, const Data& d) 
       for (size_t r = 0; r < m.restraints.size(); ++r) {
         const Restraint& rs = m.restraints[r];
         const BodyIndex b1 = rs.frame1.body, b2 = rs.frame2.body;
-        const bool across = rs.joint == j || (rs.joint < 0 && ((b1 == parent && b2 == child) ||
-                                                               (b1 == child && b2 == parent)));
+        const bool across =
+            rs.joint == j ||
+            (rs.joint < 0 && ((b1 == parent && b2 == child) || (b1 == child && b2 == parent)));
         if (!across) continue;
-        if (c.stiffness_scale_rotational) s.restraint_scale_rotational[r] = *c.stiffness_scale_rotational;
-        if (c.stiffness_scale_translational) s.restraint_scale_translational[r] = *c.stiffness_scale_translational;
+        if (c.stiffness_scale_rotational)
+          s.restraint_scale_rotational[r] = *c.stiffness_scale_rotational;
+        if (c.stiffness_scale_translational)
+          s.restraint_scale_translational[r] = *c.stiffness_scale_translational;
       }
     }
   }
@@ -257,8 +287,8 @@ std::string DescribeBlowUp(const Model& m, const State& s, const Data& d, double
     const int nv = PrimitiveNv(m.link_primitive[i]);
     if (nv && !s.v.segment(m.link_v[i], nv).allFinite()) {
       const JointIndex j = m.link_joint[i];
-      out << ": joint '" << m.joint_name[j] << "' (" << FormatLoc(m.joint_loc[j]) << ") moving body '"
-          << m.body_name[m.joint_child_body[j]] << "'";
+      out << ": joint '" << m.joint_name[j] << "' (" << FormatLoc(m.joint_loc[j])
+          << ") moving body '" << m.body_name[m.joint_child_body[j]] << "'";
       return out.str();
     }
   }
@@ -268,14 +298,17 @@ std::string DescribeBlowUp(const Model& m, const State& s, const Data& d, double
 }  // namespace
 
 std::string DescribeEnergyCarriers(const Model& m, const Data& d, SourceLoc* largest_power) {
-  auto body = [&](BodyIndex b) { return b < 0 ? std::string("the reference space") : "'" + m.body_name[b] + "'"; };
+  auto body = [&](BodyIndex b) {
+    return b < 0 ? std::string("the reference space") : "'" + m.body_name[b] + "'";
+  };
   auto surface = [&](int sf) {
     const BodyIndex b = m.surfaces[sf].frame.body;
     return "'" + m.surfaces[sf].name + "' of " + (b < 0 ? "" : "body ") + body(b);
   };
   auto flow = [](double power) {
     std::ostringstream o;
-    o << "power " << std::abs(power) << " W " << (power >= 0.0 ? "into" : "out of") << " the bodies";
+    o << "power " << std::abs(power) << " W " << (power >= 0.0 ? "into" : "out of")
+      << " the bodies";
     return o.str();
   };
   // The restraint component with the largest power |load x rate|.
@@ -285,7 +318,8 @@ std::string DescribeEnergyCarriers(const Model& m, const Data& d, SourceLoc* lar
     for (const ComponentResult& c : d.loads.restraint[r]) {
       const double power = std::abs(c.load.total * c.rate);
       if (power > best_power || !std::isfinite(power)) {
-        best_r = static_cast<int>(r), best_power = power, best_load = c.load.total, best_flow = -c.load.total * c.rate;
+        best_r = static_cast<int>(r), best_power = power, best_load = c.load.total,
+        best_flow = -c.load.total * c.rate;
         if (!std::isfinite(power)) break;
       }
     }
@@ -296,14 +330,15 @@ std::string DescribeEnergyCarriers(const Model& m, const Data& d, SourceLoc* lar
     BodyIndex b1 = r.frame1.body, b2 = r.frame2.body;
     if (r.joint >= 0) b1 = ParentBodyOfJoint(m, r.joint), b2 = m.joint_child_body[r.joint];
     std::ostringstream o;
-    o << "'" << r.name << "' (" << FormatLoc(r.loc) << ") between " << body(b1) << " and " << body(b2) << ": load "
-      << best_load;
+    o << "'" << r.name << "' (" << FormatLoc(r.loc) << ") between " << body(b1) << " and "
+      << body(b2) << ": load " << best_load;
     restraint = o.str();
   }
   // The contact with the largest power |sum of its pairs' power|, and its strongest pair.
   int power_c = -1, power_pair = -1;
   double power_best = 0.0, power_flow = 0.0;
-  for (size_t c = 0; c < m.contacts.size() && d.loads.contact_pair_power.size() == m.contact_pairs.size(); ++c) {
+  for (size_t c = 0;
+       c < m.contacts.size() && d.loads.contact_pair_power.size() == m.contact_pairs.size(); ++c) {
     const Contact& ct = m.contacts[c];
     double sum = 0.0, pair_best = -1.0;
     int pair = -1;
@@ -313,25 +348,29 @@ std::string DescribeEnergyCarriers(const Model& m, const Data& d, SourceLoc* lar
       if (std::abs(pp) > pair_best || !std::isfinite(pp)) pair = p, pair_best = std::abs(pp);
     }
     if (std::abs(sum) > power_best || !std::isfinite(sum)) {
-      power_c = static_cast<int>(c), power_pair = pair, power_best = std::abs(sum), power_flow = sum;
+      power_c = static_cast<int>(c), power_pair = pair, power_best = std::abs(sum),
+      power_flow = sum;
     }
   }
   std::ostringstream out;
   // The element with the largest power leads, with where it is written.
-  const bool contact_leads = power_c >= 0 && (best_r < 0 || power_best > best_power || !std::isfinite(power_best));
+  const bool contact_leads =
+      power_c >= 0 && (best_r < 0 || power_best > best_power || !std::isfinite(power_best));
   if (contact_leads) {
     const Contact& ct = m.contacts[power_c];
     const ContactPair& cp = m.contact_pairs[power_pair];
-    out << "; the element with the largest power is the contact '" << ct.name << "' (" << FormatLoc(ct.loc) << "), "
-        << surface(cp.master()) << " against " << surface(cp.slave()) << ": " << flow(power_flow) << ", force "
-        << d.loads.contact_force[power_c].norm() << " N";
+    out << "; the element with the largest power is the contact '" << ct.name << "' ("
+        << FormatLoc(ct.loc) << "), " << surface(cp.master()) << " against " << surface(cp.slave())
+        << ": " << flow(power_flow) << ", force " << d.loads.contact_force[power_c].norm() << " N";
     if (largest_power) *largest_power = ct.loc;
     if (best_r >= 0) {
-      out << "; the restraint with the largest power is " << restraint << ", power " << best_power << " W";
+      out << "; the restraint with the largest power is " << restraint << ", power " << best_power
+          << " W";
     }
   } else {
     if (best_r >= 0) {
-      out << "; the element with the largest power is the restraint " << restraint << ", " << flow(best_flow);
+      out << "; the element with the largest power is the restraint " << restraint << ", "
+          << flow(best_flow);
       if (largest_power) *largest_power = m.restraints[best_r].loc;
     }
     // The contact with the largest force.
@@ -354,7 +393,9 @@ std::string DescribeEnergyCarriers(const Model& m, const Data& d, SourceLoc* lar
     const double T = 0.5 * d.kin.v_link[i].dot(m.link_inertia[i] * d.kin.v_link[i]);
     if (T > best_kinetic || !std::isfinite(T)) fastest = m.link_body[i], best_kinetic = T;
   }
-  if (fastest >= 0) out << "; the body with the most kinetic energy is " << body(fastest) << " (" << best_kinetic << " J)";
+  if (fastest >= 0)
+    out << "; the body with the most kinetic energy is " << body(fastest) << " (" << best_kinetic
+        << " J)";
   return out.str();
 }
 
@@ -392,7 +433,9 @@ std::string FinishStep(const Model& m, State& s, Data& d) {
   for (const PrescribedMotion& p : m.prescribed) {
     if (s.locked[m.link_joint[p.link]]) continue;
     const int iv = m.link_v[p.link];
-    Q_presc.emplace_back(iv, PrimitiveSubspace(m.link_primitive[p.link]).col(0).dot(d.f_joint[p.link]) - d.loads.tau[iv]);
+    Q_presc.emplace_back(iv,
+                         PrimitiveSubspace(m.link_primitive[p.link]).col(0).dot(d.f_joint[p.link]) -
+                             d.loads.tau[iv]);
   }
   thread_local Eigen::VectorXd v_old;
   v_old = s.v;
@@ -423,7 +466,8 @@ std::string FinishStep(const Model& m, State& s, Data& d) {
       x.time = t0 + h;
       return x;
     };
-    Eigen::VectorXd dq1 = PositionDerivative(m, s0.q, s0.v), dv1 = d.qdd, dq2, dv2, dq3, dv3, dq4, dv4;
+    Eigen::VectorXd dq1 = PositionDerivative(m, s0.q, s0.v), dv1 = d.qdd, dq2, dv2, dq3, dv3, dq4,
+                    dv4;
     ZeroLockedVelocities(m, s0.locked, dv1);
     rate(at(dq1, dv1, 0.5 * dt), dq2, dv2);
     rate(at(dq2, dv2, 0.5 * dt), dq3, dv3);
@@ -468,9 +512,10 @@ std::string FinishStep(const Model& m, State& s, Data& d) {
       return b < 0 ? std::string("the reference space") : "body '" + m.body_name[b] + "'";
     };
     std::ostringstream out;
-    out << "unbounded penetration at t = " << t0 << " s: contact '" << c.name << "' (" << FormatLoc(c.loc)
-        << "), surface '" << m.surfaces[p.surface_a].name << "' of " << body(p.surface_a) << " against '"
-        << m.surfaces[p.surface_b].name << "' of " << body(p.surface_b)
+    out << "unbounded penetration at t = " << t0 << " s: contact '" << c.name << "' ("
+        << FormatLoc(c.loc) << "), surface '" << m.surfaces[p.surface_a].name << "' of "
+        << body(p.surface_a) << " against '" << m.surfaces[p.surface_b].name << "' of "
+        << body(p.surface_b)
         << " penetrates deeper than the thinner solid is thick (one passed through the other)";
     return out.str();
   }

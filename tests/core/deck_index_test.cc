@@ -12,9 +12,11 @@ namespace {
 // element of a given tag.
 class IndexFixture {
  public:
-  explicit IndexFixture(const std::string& text) : deck_(ReadDeckFromText(text, "deck.xml", {}, diag_)),
-                                                   index_(deck_, diag_) {}
-  ElementIndex First(std::string_view tag, int k = 0) const { return index_.ElementsNamed(tag).at(k); }
+  explicit IndexFixture(const std::string& text)
+      : deck_(ReadDeckFromText(text, "deck.xml", {}, diag_)), index_(deck_, diag_) {}
+  ElementIndex First(std::string_view tag, int k = 0) const {
+    return index_.ElementsNamed(tag).at(k);
+  }
   std::string Resolve(ElementIndex from, std::string_view ref, uint32_t cls) const {
     const auto r = index_.Resolve(from, ref, cls);
     return r.error.empty() ? index_.Path(r.element) : "error: " + r.error;
@@ -51,9 +53,11 @@ TEST(DeckIndexTest, PlainNamesSearchOutward) {
   EXPECT_EQ(f.Resolve(crd, "Head_bod", kRefBody), "/Ped/Head_bod");
   EXPECT_EQ(f.Resolve(crd, "Top_fun", kRefFunction), "/Top_fun");
   // Not into another system.
-  EXPECT_EQ(f.Resolve(crd, "Car_bod", kRefBody),
-            "error: unknown body 'Car_bod'; a plain name is looked up only in its own container and the ones around "
-            "it: there is BODY.RIGID 'Car_bod' in SYSTEM.MODEL 'Car' (deck.xml:4): write '/Car/Car_bod'");
+  EXPECT_EQ(
+      f.Resolve(crd, "Car_bod", kRefBody),
+      "error: unknown body 'Car_bod'; a plain name is looked up only in its own container and the "
+      "ones around "
+      "it: there is BODY.RIGID 'Car_bod' in SYSTEM.MODEL 'Car' (deck.xml:4): write '/Car/Car_bod'");
 }
 
 TEST(DeckIndexTest, Paths) {
@@ -84,9 +88,11 @@ TEST(DeckIndexTest, NumericIds) {
 TEST(DeckIndexTest, WronglyTypedAndSuggestions) {
   IndexFixture f(kTwoSystems);
   const ElementIndex crd = f.First("CRDSYS_OBJECT_1.MB");
-  EXPECT_EQ(f.Resolve(crd, "Head_ell", kRefBody),
-            "error: 'Head_ell' is SURFACE.ELLIPSOID 'Head_ell' (deck.xml:11), but a body is needed here");
-  EXPECT_EQ(f.Resolve(crd, "Head_bd", kRefBody), "error: unknown body 'Head_bd' (did you mean 'Head_bod'?)");
+  EXPECT_EQ(
+      f.Resolve(crd, "Head_ell", kRefBody),
+      "error: 'Head_ell' is SURFACE.ELLIPSOID 'Head_ell' (deck.xml:11), but a body is needed here");
+  EXPECT_EQ(f.Resolve(crd, "Head_bd", kRefBody),
+            "error: unknown body 'Head_bd' (did you mean 'Head_bod'?)");
   EXPECT_EQ(f.Resolve(crd, "Head_ell", kRefSurface | kRefGroupMb), "/Ped/Head_ell");
 }
 
@@ -99,12 +105,13 @@ TEST(DeckIndexTest, DuplicatesAreReported) {
 </SYSTEM.MODEL>
 </MADYMO>
 )");
-  EXPECT_EQ(testing::Lines(f.diag()),
-            (std::vector<std::string>{
-                "deck.xml:4: error: duplicate NAME 'A': BODY.RIGID 'A' at deck.xml:3 has the same name "
-                "in this container",
-                "deck.xml:4: error: duplicate ID 1: BODY.RIGID 'A' at deck.xml:3 has the same ID in "
-                "this system"}));
+  EXPECT_EQ(
+      testing::Lines(f.diag()),
+      (std::vector<std::string>{
+          "deck.xml:4: error: duplicate NAME 'A': BODY.RIGID 'A' at deck.xml:3 has the same name "
+          "in this container",
+          "deck.xml:4: error: duplicate ID 1: BODY.RIGID 'A' at deck.xml:3 has the same ID in "
+          "this system"}));
   // Same name, different family: the reference class decides.
   EXPECT_EQ(f.Resolve(f.First("BODY.RIGID"), "A", kRefJoint), "/S/A");
 }
@@ -156,7 +163,8 @@ TEST(DeckIndexTest, IncludesAreTransparentAndDisableHides) {
   const ElementIndex on = ix.ElementsNamed("BODY.RIGID").at(1);
   EXPECT_EQ(ix.Path(ix.Resolve(on, "Inc_bod", kRefBody).element), "/S/Inc_bod");
   EXPECT_EQ(ix.Loc(ix.Resolve(on, "Inc_bod", kRefBody).element).file, dir.path() + "/m_inc.xml");
-  EXPECT_EQ(ix.Resolve(on, "Off_bod", kRefBody).error, "unknown body 'Off_bod' (did you mean 'On_bod'?)");
+  EXPECT_EQ(ix.Resolve(on, "Off_bod", kRefBody).error,
+            "unknown body 'Off_bod' (did you mean 'On_bod'?)");
 }
 
 }  // namespace

@@ -38,11 +38,13 @@ TEST(DeckReaderTest, KeepsLinesCommentsAndCdata) {
 
 TEST(DeckReaderTest, MalformedXmlNamesLineAndColumn) {
   EXPECT_EQ(ReadLines("<MADYMO>\n  <BODY.RIGID NAME=\"B\">\n</MADYMO>\n"),
-            std::vector<std::string>{"deck.xml:3: error: XML is not well formed: closing tag "
-                                     "</MADYMO> does not match <BODY.RIGID> opened at line 2 (column 1)"});
+            std::vector<std::string>{
+                "deck.xml:3: error: XML is not well formed: closing tag "
+                "</MADYMO> does not match <BODY.RIGID> opened at line 2 (column 1)"});
   EXPECT_EQ(ReadLines("<MADYMO>\n  <BODY.RIGID NAME=\"B\"/>\n"),
-            std::vector<std::string>{"deck.xml:3: error: XML is not well formed: element <MADYMO> "
-                                     "opened at line 1 is never closed: the file looks truncated (column 1)"});
+            std::vector<std::string>{
+                "deck.xml:3: error: XML is not well formed: element <MADYMO> "
+                "opened at line 1 is never closed: the file looks truncated (column 1)"});
   EXPECT_EQ(ReadLines("<MADYMO>\n <A B=1/>\n</MADYMO>"),
             std::vector<std::string>{"deck.xml:2: error: XML is not well formed: the value of "
                                      "attribute B must be in quotes (column 7)"});
@@ -67,12 +69,14 @@ TEST(DeckReaderTest, DeepNestingAndHugeAttributes) {
   for (int i = 0; i < 5000; ++i) deep += "<A>";
   const std::vector<std::string> d = ReadLines("<MADYMO>" + deep);
   ASSERT_EQ(d.size(), 1u);
-  EXPECT_EQ(d[0], "deck.xml:1: error: elements are nested more than 100 deep; a deck is never that deep");
+  EXPECT_EQ(d[0],
+            "deck.xml:1: error: elements are nested more than 100 deep; a deck is never that deep");
 
   // With the default limit (4 MiB) a 5 MB attribute is refused.
-  EXPECT_EQ(ReadLines("<MADYMO DESCRIPTION=\"" + std::string(5000000, 'x') + "\"/>"),
-            std::vector<std::string>{"deck.xml:1: error: attribute DESCRIPTION is 5000000 bytes long, "
-                                     "over the limit of 4194304 bytes"});
+  EXPECT_EQ(
+      ReadLines("<MADYMO DESCRIPTION=\"" + std::string(5000000, 'x') + "\"/>"),
+      std::vector<std::string>{"deck.xml:1: error: attribute DESCRIPTION is 5000000 bytes long, "
+                               "over the limit of 4194304 bytes"});
   ReadOptions small;
   small.max_attribute_bytes = 100;
   EXPECT_EQ(ReadLines("<MADYMO DESCRIPTION=\"" + std::string(200, 'x') + "\"/>", small),
@@ -81,19 +85,22 @@ TEST(DeckReaderTest, DeepNestingAndHugeAttributes) {
 }
 
 TEST(DeckReaderTest, WrongRoot) {
-  EXPECT_EQ(ReadLines("<DECK/>"),
-            std::vector<std::string>{"deck.xml:1: error: root element is <DECK>; a deck starts with "
-                                     "<MADYMO> and an include file with <MADYMO_INCLUDE>"});
+  EXPECT_EQ(
+      ReadLines("<DECK/>"),
+      std::vector<std::string>{"deck.xml:1: error: root element is <DECK>; a deck starts with "
+                               "<MADYMO> and an include file with <MADYMO_INCLUDE>"});
 }
 
 TEST(DeckReaderTest, IncludesResolveRelativeToTheIncludingFile) {
   TempDir dir;
   dir.Write("sub/model_inc.xml",
             "<MADYMO_INCLUDE>\n<INCLUDE FILE=\"more/inner_inc.xml\"/>\n</MADYMO_INCLUDE>\n");
-  dir.Write("sub/more/inner_inc.xml", "<MADYMO_INCLUDE>\n<BODY.RIGID NAME=\"B\"/>\n</MADYMO_INCLUDE>\n");
-  const std::string main = dir.Write(
-      "deck.xml", "<MADYMO>\n<SYSTEM.MODEL NAME=\"S\">\n<INCLUDE FILE=\"sub/model_inc.xml\"/>\n"
-                  "</SYSTEM.MODEL>\n</MADYMO>\n");
+  dir.Write("sub/more/inner_inc.xml",
+            "<MADYMO_INCLUDE>\n<BODY.RIGID NAME=\"B\"/>\n</MADYMO_INCLUDE>\n");
+  const std::string main =
+      dir.Write("deck.xml",
+                "<MADYMO>\n<SYSTEM.MODEL NAME=\"S\">\n<INCLUDE FILE=\"sub/model_inc.xml\"/>\n"
+                "</SYSTEM.MODEL>\n</MADYMO>\n");
   Diagnostics d;
   const Deck deck = ReadDeck(main, {}, d);
   EXPECT_TRUE(d.empty());
@@ -104,7 +111,8 @@ TEST(DeckReaderTest, IncludesResolveRelativeToTheIncludingFile) {
 TEST(DeckReaderTest, IncludeDirectories) {
   TempDir dir;
   dir.Write("lib/m_inc.xml", "<MADYMO_INCLUDE/>");
-  const std::string main = dir.Write("d/deck.xml", "<MADYMO>\n<INCLUDE FILE=\"m_inc.xml\"/>\n</MADYMO>");
+  const std::string main =
+      dir.Write("d/deck.xml", "<MADYMO>\n<INCLUDE FILE=\"m_inc.xml\"/>\n</MADYMO>");
   Diagnostics d;
   ReadDeck(main, {}, d);
   ASSERT_EQ(d.items().size(), 1u);
@@ -118,8 +126,10 @@ TEST(DeckReaderTest, IncludeDirectories) {
 
 TEST(DeckReaderTest, MissingIncludeNamesTheChain) {
   TempDir dir;
-  dir.Write("a_inc.xml", "<MADYMO_INCLUDE>\n\n<INCLUDE FILE=\"gone_inc.xml\"/>\n</MADYMO_INCLUDE>\n");
-  const std::string main = dir.Write("deck.xml", "<MADYMO>\n<INCLUDE FILE=\"a_inc.xml\"/>\n</MADYMO>\n");
+  dir.Write("a_inc.xml",
+            "<MADYMO_INCLUDE>\n\n<INCLUDE FILE=\"gone_inc.xml\"/>\n</MADYMO_INCLUDE>\n");
+  const std::string main =
+      dir.Write("deck.xml", "<MADYMO>\n<INCLUDE FILE=\"a_inc.xml\"/>\n</MADYMO>\n");
   Diagnostics d;
   ReadDeck(main, {}, d);
   ASSERT_EQ(d.items().size(), 1u);
@@ -127,7 +137,8 @@ TEST(DeckReaderTest, MissingIncludeNamesTheChain) {
   EXPECT_EQ(x.loc.file, dir.path() + "/a_inc.xml");
   EXPECT_EQ(x.loc.line, 3);
   EXPECT_EQ(x.message, "cannot open include file 'gone_inc.xml' (looked for " + dir.path() +
-                           "/gone_inc.xml) (included from " + main + ":2); if it is in another folder, give it "
+                           "/gone_inc.xml) (included from " + main +
+                           ":2); if it is in another folder, give it "
                            "with -I DIR");
 }
 
@@ -135,30 +146,36 @@ TEST(DeckReaderTest, IncludeCycleIsAnError) {
   TempDir dir;
   dir.Write("a_inc.xml", "<MADYMO_INCLUDE>\n<INCLUDE FILE=\"b_inc.xml\"/>\n</MADYMO_INCLUDE>\n");
   dir.Write("b_inc.xml", "<MADYMO_INCLUDE>\n\n<INCLUDE FILE=\"a_inc.xml\"/>\n</MADYMO_INCLUDE>\n");
-  const std::string main = dir.Write("deck.xml", "<MADYMO>\n<INCLUDE FILE=\"a_inc.xml\"/>\n</MADYMO>\n");
+  const std::string main =
+      dir.Write("deck.xml", "<MADYMO>\n<INCLUDE FILE=\"a_inc.xml\"/>\n</MADYMO>\n");
   Diagnostics d;
   ReadDeck(main, {}, d);
   ASSERT_EQ(d.items().size(), 1u);
   EXPECT_EQ(d.items()[0].loc.line, 3);
-  EXPECT_EQ(d.items()[0].message, "include cycle: " + main + ":2 -> " + dir.path() + "/a_inc.xml:2 -> " +
-                                      dir.path() + "/b_inc.xml:3 -> " + dir.path() + "/a_inc.xml");
+  EXPECT_EQ(d.items()[0].message, "include cycle: " + main + ":2 -> " + dir.path() +
+                                      "/a_inc.xml:2 -> " + dir.path() + "/b_inc.xml:3 -> " +
+                                      dir.path() + "/a_inc.xml");
 }
 
 TEST(DeckReaderTest, IncludedFileMustBeAnIncludeFile) {
   TempDir dir;
   dir.Write("x.xml", "<MADYMO/>");
-  const std::string main = dir.Write("deck.xml", "<MADYMO>\n<INCLUDE FILE=\"x.xml\"/>\n</MADYMO>\n");
+  const std::string main =
+      dir.Write("deck.xml", "<MADYMO>\n<INCLUDE FILE=\"x.xml\"/>\n</MADYMO>\n");
   Diagnostics d;
   ReadDeck(main, {}, d);
   ASSERT_EQ(d.items().size(), 1u);
-  EXPECT_EQ(d.items()[0].message, "an included file must have the root element <MADYMO_INCLUDE>, "
-                                  "not <MADYMO> (included from " + main + ":2)");
+  EXPECT_EQ(d.items()[0].message,
+            "an included file must have the root element <MADYMO_INCLUDE>, "
+            "not <MADYMO> (included from " +
+                main + ":2)");
 }
 
 TEST(DeckReaderTest, MissingDeckFile) {
   Diagnostics d;
   ReadDeck("/nonexistent/deck.xml", {}, d);
-  EXPECT_EQ(Lines(d), std::vector<std::string>{"/nonexistent/deck.xml: error: cannot open deck file"});
+  EXPECT_EQ(Lines(d),
+            std::vector<std::string>{"/nonexistent/deck.xml: error: cannot open deck file"});
 }
 
 }  // namespace

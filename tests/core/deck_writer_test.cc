@@ -54,12 +54,14 @@ TEST(DeckWriterTest, RoundTripKeepsEverything) {
   EXPECT_NE(out.find("<!DOCTYPE MADYMO SYSTEM \"mtd_3d.dtd\">"), std::string::npos);
   EXPECT_NE(out.find("MASS=\"#a &amp; more\""), std::string::npos);
   EXPECT_NE(out.find("<![CDATA[\n|  XI   YI |\n   0.0  1.0\n   1.0  2.0\n]]>"), std::string::npos);
-  EXPECT_NE(out.find("<INCLUDE\n         FILE=\"does_not_matter_inc.xml\"\n      />"), std::string::npos);
+  EXPECT_NE(out.find("<INCLUDE\n         FILE=\"does_not_matter_inc.xml\"\n      />"),
+            std::string::npos);
 }
 
 TEST(DeckWriterTest, RoundTripOfEveryModelFile) {
   int files = 0;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(testing::SourceDir() + "/models")) {
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(testing::SourceDir() + "/models")) {
     if (entry.path().extension() != ".xml") continue;
     Diagnostics d;
     const Deck deck = ReadDeck(entry.path().string(), {}, d);
@@ -72,12 +74,15 @@ TEST(DeckWriterTest, RoundTripOfEveryModelFile) {
 
 TEST(DeckWriterTest, EditedAttributeIsWrittenAndTheRestKept) {
   Diagnostics d;
-  Deck deck = ReadDeckFromText("<MADYMO>\n<!-- keep -->\n<INITIAL.JOINT_POS JOINT=\"J\" R1=\"#x\"/>\n</MADYMO>",
-                               "deck.xml", {}, d);
+  Deck deck = ReadDeckFromText(
+      "<MADYMO>\n<!-- keep -->\n<INITIAL.JOINT_POS JOINT=\"J\" R1=\"#x\"/>\n</MADYMO>", "deck.xml",
+      {}, d);
   deck.documents[0].root()->children[1].SetValue("R2", "0.5");
   const std::string out = WriteDocumentToString(deck.main());
-  EXPECT_EQ(out, "<MADYMO>\n   <!-- keep -->\n   <INITIAL.JOINT_POS\n      JOINT=\"J\"\n      R1=\"#x\"\n"
-                 "      R2=\"0.5\"\n   />\n</MADYMO>\n");
+  EXPECT_EQ(
+      out,
+      "<MADYMO>\n   <!-- keep -->\n   <INITIAL.JOINT_POS\n      JOINT=\"J\"\n      R1=\"#x\"\n"
+      "      R2=\"0.5\"\n   />\n</MADYMO>\n");
 }
 
 TEST(DeckWriterTest, AtomicWrite) {
@@ -91,7 +96,8 @@ TEST(DeckWriterTest, AtomicWrite) {
   EXPECT_NE(WriteFileAtomically(dir.path() + "/no/such/dir/out.xml", "x"), "");
   // No temporary file is left behind.
   int count = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir.path())) count += e.is_regular_file();
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    count += e.is_regular_file();
   EXPECT_EQ(count, 1);
 }
 
@@ -99,8 +105,9 @@ TEST(DeckWriterTest, AtomicWrite) {
 TEST(DeckWriterTest, AFileWhereTheFolderShouldBeIsNamed) {
   testing::TempDir dir;
   ASSERT_EQ(WriteFileAtomically(dir.path() + "/plain", "x"), "");
-  EXPECT_EQ(WriteFileAtomically(dir.path() + "/plain/d.txt", "d"),
-            "cannot create " + dir.path() + "/plain/d.txt: '" + dir.path() + "/plain' is not a folder");
+  EXPECT_EQ(
+      WriteFileAtomically(dir.path() + "/plain/d.txt", "d"),
+      "cannot create " + dir.path() + "/plain/d.txt: '" + dir.path() + "/plain' is not a folder");
 }
 
 // Several files as one output: when one cannot be written, none of the others changes and
@@ -109,8 +116,10 @@ TEST(DeckWriterTest, AtomicWriteOfSeveralFilesIsAllOrNothing) {
   testing::TempDir dir;
   const std::string a = dir.path() + "/a.xml", b = dir.path() + "/b.csv";
   ASSERT_EQ(WriteFileAtomically(a, "old a"), "");
-  const std::string err = WriteFilesAtomically({{a, "new a"}, {b, "new b"}, {dir.path() + "/no/dir/c.txt", "c"}});
-  EXPECT_EQ(err, "cannot create " + dir.path() + "/no/dir/c.txt: the folder '" + dir.path() + "/no/dir' does not exist");
+  const std::string err =
+      WriteFilesAtomically({{a, "new a"}, {b, "new b"}, {dir.path() + "/no/dir/c.txt", "c"}});
+  EXPECT_EQ(err, "cannot create " + dir.path() + "/no/dir/c.txt: the folder '" + dir.path() +
+                     "/no/dir' does not exist");
   auto read = [](const std::string& p) {
     std::ifstream in(p);
     std::stringstream ss;
@@ -120,7 +129,8 @@ TEST(DeckWriterTest, AtomicWriteOfSeveralFilesIsAllOrNothing) {
   EXPECT_EQ(read(a), "old a");
   EXPECT_FALSE(std::filesystem::exists(b));
   int count = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir.path())) count += e.is_regular_file();
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    count += e.is_regular_file();
   EXPECT_EQ(count, 1);
   EXPECT_EQ(WriteFilesAtomically({{a, "new a"}, {b, "new b"}}), "");
   EXPECT_EQ(read(a), "new a");

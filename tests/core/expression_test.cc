@@ -30,10 +30,10 @@ double Eval(const std::string& s, const VariableLookup& vars = nullptr) {
 TEST(ExpressionTest, PrecedenceAndAssociativity) {
   EXPECT_DOUBLE_EQ(Eval("1+2*3"), 7);
   EXPECT_DOUBLE_EQ(Eval("(1+2)*3"), 9);
-  EXPECT_DOUBLE_EQ(Eval("2^3^2"), 512);   // right-associative
-  EXPECT_DOUBLE_EQ(Eval("-2^2"), -4);     // power binds tighter than unary minus
+  EXPECT_DOUBLE_EQ(Eval("2^3^2"), 512);  // right-associative
+  EXPECT_DOUBLE_EQ(Eval("-2^2"), -4);    // power binds tighter than unary minus
   EXPECT_DOUBLE_EQ(Eval("2^-1"), 0.5);
-  EXPECT_DOUBLE_EQ(Eval("8/4/2"), 1);     // left-associative
+  EXPECT_DOUBLE_EQ(Eval("8/4/2"), 1);  // left-associative
   EXPECT_DOUBLE_EQ(Eval("--3"), 3);
   EXPECT_DOUBLE_EQ(Eval(" 1.5E+01 - .5 "), 14.5);
 }
@@ -80,7 +80,8 @@ TEST(ExpressionTest, Errors) {
            {"(1", "missing ')' at column 3"},
            {"1 2", "unexpected '2' at column 3"},
            {"#x", "unknown variable '#x' (no DEFINE named 'x' is visible here) at column 1"},
-           {"2*#v", "DEFINE 'v' holds 2 values; only a single value can be used in arithmetic at column 3"},
+           {"2*#v",
+            "DEFINE 'v' holds 2 values; only a single value can be used in arithmetic at column 3"},
            {"foo(1)", "unknown function 'foo' at column 1"},
            {"cosine", "unknown name 'cosine' (variables are written '#cosine') at column 1"},
            {"atan2(1)", "function atan2 takes 2 arguments, got 1 at column 1"},

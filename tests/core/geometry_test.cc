@@ -278,7 +278,8 @@ TEST(GeometryPlane, PointOverTheExtendedParallelogram) {
   EXPECT_TRUE(IsOverFinitePlane(p, {1.5, -0.01, 0}, 0.0101));
   EXPECT_FALSE(IsOverFinitePlane(p, {1.5, -0.01, 0}, 0.0099));
   // Across the slanted edge from (0, 0) to (1, 1): 0.01 m out along its normal (-1, 1)/sqrt 2.
-  const Eigen::Vector3d out = Eigen::Vector3d(0.5, 0.5, 0) + 0.01 * Eigen::Vector3d(-1, 1, 0) / std::sqrt(2.0);
+  const Eigen::Vector3d out =
+      Eigen::Vector3d(0.5, 0.5, 0) + 0.01 * Eigen::Vector3d(-1, 1, 0) / std::sqrt(2.0);
   EXPECT_FALSE(IsOverFinitePlane(p, out, 0.0099));
   EXPECT_TRUE(IsOverFinitePlane(p, out, 0.0101));
   EXPECT_TRUE(IsOverFinitePlane(p, {1e6, -1e6, 0}, kInfiniteBoundaryWidth));

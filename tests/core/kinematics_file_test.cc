@@ -29,7 +29,9 @@ KinematicsGeometry SmallGeometry() {
               {"/Car/Hood_pla", 2, {{{0.1, 0.2, 0.3}, {1e-300, -0.0, 5e-324}, {7, 8, 9}}}}};
   g.cylinders = {{"/Car/Apillar_cyl", 2, {{0.5, 0.6, 0.7}, {0, 1, 0, 0}}, 0.04, 0.9}};
   g.node_sets = {{"/Car/Seat_fac", 4, {{0, 1, 2}, {0, 2, 3}}}, {"/Belt/Lap_blt", 2, {}}};
-  g.groups = {{"/Ped/Head_gmb", {"/Ped/Head_ell"}}, {"/Empty_gmb", {}}, {"/Car/All_gmb", {"/Car/Hood_pla", "/Car/Apillar_cyl"}}};
+  g.groups = {{"/Ped/Head_gmb", {"/Ped/Head_ell"}},
+              {"/Empty_gmb", {}},
+              {"/Car/All_gmb", {"/Car/Hood_pla", "/Car/Apillar_cyl"}}};
   return g;
 }
 

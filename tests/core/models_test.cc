@@ -13,7 +13,8 @@ namespace {
 
 TEST(ModelsTest, EveryUserDeckChecksClean) {
   int decks = 0;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(testing::SourceDir() + "/models")) {
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(testing::SourceDir() + "/models")) {
     const std::string name = entry.path().filename().string();
     if (entry.path().extension() != ".xml" || name.ends_with("_inc.xml")) continue;
     const Diagnostics d = CheckDeckFile(entry.path().string(), {});

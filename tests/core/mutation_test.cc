@@ -24,18 +24,49 @@ std::string ReadAll(const std::string& path) {
 }
 
 std::string Mutate(std::string s, std::mt19937& rng) {
-  static const std::string kPieces[] = {"<", ">", "\"", "/>", "</", "&", "#", "#x", "(", ")",
-                                        "1e999", "-", "|", "]]>", "<![CDATA[", "\n", "\xff", "\xc3",
-                                        std::string(1, '\0'), "..", "/", "NAN", "*", "^"};
+  static const std::string kPieces[] = {"<",
+                                        ">",
+                                        "\"",
+                                        "/>",
+                                        "</",
+                                        "&",
+                                        "#",
+                                        "#x",
+                                        "(",
+                                        ")",
+                                        "1e999",
+                                        "-",
+                                        "|",
+                                        "]]>",
+                                        "<![CDATA[",
+                                        "\n",
+                                        "\xff",
+                                        "\xc3",
+                                        std::string(1, '\0'),
+                                        "..",
+                                        "/",
+                                        "NAN",
+                                        "*",
+                                        "^"};
   const int edits = 1 + static_cast<int>(rng() % 4);
   for (int k = 0; k < edits && !s.empty(); ++k) {
     const size_t at = rng() % s.size();
     switch (rng() % 5) {
-      case 0: s[at] = static_cast<char>(rng() % 256); break;
-      case 1: s.resize(at); break;
-      case 2: s.insert(at, kPieces[rng() % std::size(kPieces)]); break;
-      case 3: s.erase(at, 1 + rng() % 20); break;
-      case 4: s.insert(at, s.substr(rng() % s.size(), rng() % 200)); break;
+      case 0:
+        s[at] = static_cast<char>(rng() % 256);
+        break;
+      case 1:
+        s.resize(at);
+        break;
+      case 2:
+        s.insert(at, kPieces[rng() % std::size(kPieces)]);
+        break;
+      case 3:
+        s.erase(at, 1 + rng() % 20);
+        break;
+      case 4:
+        s.insert(at, s.substr(rng() % s.size(), rng() % 200));
+        break;
     }
   }
   return s;

@@ -18,7 +18,8 @@ TEST(RotationTest, ElementaryRotationsTurnAxes) {
   EXPECT_LT((R.col(0) - Eigen::Vector3d::UnitY()).norm(), 1e-15);
   // Successive rotations are intrinsic: Rx(90deg) takes y to z; turning 90deg about that
   // new y axis (the old z) takes the x axis to the old -y... i.e. x_new = R_x R_y e_x.
-  const Eigen::Matrix3d S = SuccessiveRotation({0, 1, 2}, {std::numbers::pi / 2, std::numbers::pi / 2, 0});
+  const Eigen::Matrix3d S =
+      SuccessiveRotation({0, 1, 2}, {std::numbers::pi / 2, std::numbers::pi / 2, 0});
   // Ry(90) e_x = -e_z; Rx(90) (-e_z) = +e_y.
   EXPECT_LT((S.col(0) - Eigen::Vector3d::UnitY()).norm(), 1e-15);
 }
@@ -26,7 +27,8 @@ TEST(RotationTest, ElementaryRotationsTurnAxes) {
 TEST(RotationTest, SuccessiveAnglesRoundTripForEveryTaitBryanSequence) {
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(-3.0, 3.0), mid(-1.5, 1.5);
-  const std::array<std::array<Axis, 3>, 6> sequences = {{{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
+  const std::array<std::array<Axis, 3>, 6> sequences = {
+      {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
   for (const auto& axes : sequences) {
     for (int k = 0; k < 200; ++k) {
       const std::array<double, 3> a = {u(rng), mid(rng), u(rng)};
@@ -45,7 +47,10 @@ TEST(RotationTest, QuaternionFromRotationVector) {
   const Eigen::Vector3d phi(0.3, -0.2, 0.9);
   const Eigen::Matrix3d R = QuaternionFromRotationVector(phi).toRotationMatrix();
   EXPECT_LT((R - Eigen::AngleAxisd(phi.norm(), phi.normalized()).toRotationMatrix()).norm(), 1e-15);
-  EXPECT_LT((QuaternionFromRotationVector(Eigen::Vector3d::Zero()).toRotationMatrix() - Eigen::Matrix3d::Identity()).norm(), 1e-15);
+  EXPECT_LT((QuaternionFromRotationVector(Eigen::Vector3d::Zero()).toRotationMatrix() -
+             Eigen::Matrix3d::Identity())
+                .norm(),
+            1e-15);
 }
 
 TEST(SpatialTest, TransformsAgreeWithTheirMatricesAndInverses) {

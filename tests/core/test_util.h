@@ -59,15 +59,20 @@ class TempDir {
 inline std::string Wrap(const std::string& system_body, const std::string& top = "") {
   return "<MADYMO RELEASE=\"R7.6\">\n"
          "<CONTROL_ANALYSIS.TIME TIME_END=\"0.1\" TIME_STEP=\"1e-5\"/>\n" +
-         top + "<SYSTEM.MODEL ID=\"1\" NAME=\"Sys\">\n" + system_body + "</SYSTEM.MODEL>\n</MADYMO>\n";
+         top + "<SYSTEM.MODEL ID=\"1\" NAME=\"Sys\">\n" + system_body +
+         "</SYSTEM.MODEL>\n</MADYMO>\n";
 }
 
 // A body hanging from the reference space by a free joint, valid on its own.
 inline std::string Body(const std::string& name, int id) {
   const std::string i = std::to_string(id);
-  return "<BODY.RIGID ID=\"" + i + "\" NAME=\"" + name + "\" MASS=\"1\" INERTIA=\"1 1 1 0 0 0\"/>\n"
-         "<JOINT.FREE ID=\"" + i + "\" NAME=\"" + name + "_jnt\"><CRDSYS_OBJECT_1.REF/>"
-         "<CRDSYS_OBJECT_2.MB BODY=\"" + name + "\"/></JOINT.FREE>\n";
+  return "<BODY.RIGID ID=\"" + i + "\" NAME=\"" + name +
+         "\" MASS=\"1\" INERTIA=\"1 1 1 0 0 0\"/>\n"
+         "<JOINT.FREE ID=\"" +
+         i + "\" NAME=\"" + name +
+         "_jnt\"><CRDSYS_OBJECT_1.REF/>"
+         "<CRDSYS_OBJECT_2.MB BODY=\"" +
+         name + "\"/></JOINT.FREE>\n";
 }
 
 }  // namespace manikin::testing

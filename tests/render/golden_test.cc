@@ -15,7 +15,8 @@
 namespace manikin::render {
 namespace {
 
-const std::string kGolden = std::string(MANIKIN_SOURCE_DIR) + "/tests/data/render/ellipsoid_on_plane.png";
+const std::string kGolden =
+    std::string(MANIKIN_SOURCE_DIR) + "/tests/data/render/ellipsoid_on_plane.png";
 
 KinematicsFile EllipsoidOnPlane(int frames = 1) {
   KinematicsFile f;
@@ -113,13 +114,15 @@ TEST(GoldenTest, RenderFramesWritesFramesManifestAndOrderedPixels) {
   EXPECT_EQ(line, "index,time,file");
   std::getline(m, line);
   EXPECT_EQ(line, "0,0,frame_00000.png");
-  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos);
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos);
   // An encoder that stops taking frames (ffmpeg died) does not stall the render: the rest
   // of the frames are still written.
   int taken = 0;
   fs::remove_all(dir);
-  const RenderResult r2 = RenderFrames(f, SelectFrames(f, {}, {}, 1, {}), o, dir, {},
-                                       [&](const std::vector<std::uint8_t>&, int, int) { return ++taken < 2; });
+  const RenderResult r2 =
+      RenderFrames(f, SelectFrames(f, {}, {}, 1, {}), o, dir, {},
+                   [&](const std::vector<std::uint8_t>&, int, int) { return ++taken < 2; });
   EXPECT_EQ(taken, 2);
   EXPECT_EQ(r2.files.size(), 6u);
   EXPECT_TRUE(fs::exists(dir + "/frame_00005.png"));

@@ -20,7 +20,8 @@ TEST(MeshImportTest, ObjAndStl) {
     obj << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
            "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
     std::ofstream stl(dir + "/tri.stl");
-    stl << "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1000 0 0\nvertex 0 1000 0\n"
+    stl << "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1000 0 0\nvertex 0 1000 "
+           "0\n"
            "endloop\nendfacet\nendsolid t\n";
     std::ofstream bad(dir + "/bad.obj");
     bad << "this is not a mesh\n";
@@ -31,7 +32,8 @@ TEST(MeshImportTest, ObjAndStl) {
   EXPECT_TRUE(box.max().isApprox(Eigen::Vector3f(1, 1, 1)));
   const Mesh tri = ImportMesh(dir + "/tri.stl", 0.001f);
   ASSERT_EQ(tri.triangles.size(), 1u);
-  EXPECT_TRUE(WorldBounds(tri, Eigen::Isometry3f::Identity()).max().isApprox(Eigen::Vector3f(1, 1, 0)));
+  EXPECT_TRUE(
+      WorldBounds(tri, Eigen::Isometry3f::Identity()).max().isApprox(Eigen::Vector3f(1, 1, 0)));
   KinematicsGeometry kg;
   kg.bodies = {{"/A/A_bod", "A"}, {"/A/B_bod", "A"}};
   SceneGeometry g = BuildSceneGeometry(kg);

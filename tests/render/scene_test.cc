@@ -42,14 +42,16 @@ TEST(SceneTest, HyperEllipsoidVerticesLieOnTheSurface) {
     for (size_t i = 0; i < m.positions.size(); ++i) {
       const Eigen::Vector3f& p = m.positions[i];
       float f = 0;
-      for (int k = 0; k < 3; ++k) f += std::pow(std::abs(p[k] / axes[k]), static_cast<float>(degree));
+      for (int k = 0; k < 3; ++k)
+        f += std::pow(std::abs(p[k] / axes[k]), static_cast<float>(degree));
       EXPECT_NEAR(f, 1.0f, 2e-4f) << "degree " << degree << " vertex " << i;
       EXPECT_NEAR(m.normals[i].norm(), 1.0f, 1e-5f);
       EXPECT_GT(m.normals[i].dot(p), 0.0f);
     }
     // Triangles wind counter-clockwise seen from outside.
     for (const auto& t : m.triangles) {
-      const Eigen::Vector3f n = (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
+      const Eigen::Vector3f n =
+          (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
       const Eigen::Vector3f c = (m.positions[t[0]] + m.positions[t[1]] + m.positions[t[2]]) / 3;
       EXPECT_GE(n.dot(c), 0.0f);
     }
@@ -94,7 +96,9 @@ TEST(SceneTest, PosesPlaceTheSurfaces) {
     BuildScene(kg, Rest(2), {});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("2 body poses; the geometry has 3 bodies"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("2 body poses; the geometry has 3 bodies"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -112,7 +116,8 @@ TEST(SceneTest, ColoursBySystemBodyOrSurface) {
   EXPECT_NE(by_surface.items[2].colour, by_surface.items[3].colour);
   // By group: the head and the car's bar share a group, the neck is in another, the road
   // in none (grey).
-  kg.groups = {{"/Ped/Both_gmb", {"/Ped/Head_ell", "/Car/Bar_cyl"}}, {"/Ped/Neck_gmb", {"/Ped/Neck_ell", "/Ped/Head_ell"}}};
+  kg.groups = {{"/Ped/Both_gmb", {"/Ped/Head_ell", "/Car/Bar_cyl"}},
+               {"/Ped/Neck_gmb", {"/Ped/Neck_ell", "/Ped/Head_ell"}}};
   const SceneGeometry by_group = BuildSceneGeometry(kg, {.colour_by = ColourBy::kGroup});
   EXPECT_EQ(by_group.items[0].colour, by_group.items[3].colour);
   EXPECT_NE(by_group.items[0].colour, by_group.items[1].colour);
@@ -143,7 +148,9 @@ TEST(SceneTest, BadGeometryNamesTheSurface) {
     BuildSceneGeometry(kg);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("surface /Ped/Head_ell: semi-axis 0 must be finite and > 0"), std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("surface /Ped/Head_ell: semi-axis 0 must be finite and > 0"),
+        std::string::npos)
         << e.what();
   }
   kg = OneBody();
@@ -161,7 +168,8 @@ TEST(CameraTest, FitCameraFramesTheBounds) {
     const Eigen::Matrix4f PV = c.ProjectionMatrix(aspect) * c.ViewMatrix();
     float extent = 0;
     for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector4f p = PV * box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(k)).homogeneous();
+      const Eigen::Vector4f p =
+          PV * box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(k)).homogeneous();
       const Eigen::Vector3f ndc = p.head<3>() / p.w();
       EXPECT_LE(std::abs(ndc.x()), 0.9f + 1e-4f);
       EXPECT_LE(std::abs(ndc.y()), 0.9f + 1e-4f);
@@ -173,7 +181,9 @@ TEST(CameraTest, FitCameraFramesTheBounds) {
   }
   // The side view looks along +y with x to the right.
   const Camera side = FitCamera(View::kSide, box, 1.0f);
-  const Eigen::Vector4f right = side.ViewMatrix() * Eigen::Vector4f(box.center().x() + 1, box.center().y(), box.center().z(), 1);
+  const Eigen::Vector4f right =
+      side.ViewMatrix() *
+      Eigen::Vector4f(box.center().x() + 1, box.center().y(), box.center().z(), 1);
   EXPECT_GT(right.x(), 0.9f);
   EXPECT_EQ(ParseView("iso"), View::kIso);
   EXPECT_THROW(ParseView("back"), std::invalid_argument);
@@ -191,7 +201,8 @@ TEST(FramesTest, SelectionAndBodies) {
     SelectFrames(f, 0.5, {}, 1, {});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("the run's frames span 0 .. 0.02 s"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the run's frames span 0 .. 0.02 s"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(SelectFrames(f, 0.01, 0.005, 1, {}), std::invalid_argument);
   EXPECT_EQ(FindBody(f.geometry, "/Car/Hood_bod"), 1);

@@ -30,7 +30,8 @@ std::pair<Eigen::Matrix3d, Eigen::Vector3d> BodyPose(const Model& m, const State
 
 TEST(CompileTest, ExampleDeck) {
   Diagnostics d;
-  const Deck deck = ReadDeck(std::string(MANIKIN_SOURCE_DIR) + "/models/e_double_pendulum.xml", {}, d);
+  const Deck deck =
+      ReadDeck(std::string(MANIKIN_SOURCE_DIR) + "/models/e_double_pendulum.xml", {}, d);
   const DeckIndex index(deck, d);
   const std::optional<Model> m = CompileDeck(index, d);
   ASSERT_TRUE(m) << Lines(d);
@@ -70,9 +71,11 @@ TEST(CompileTest, JointFramesAndInitialRotation) {
   const auto [R, p] = BodyPose(m, s, 0);
   // J1 = Rz(90deg) at (1,2,3); the revolute turns 90deg about J1's x (= world y);
   // the body origin sits 0.5 m back along the body x axis from J2.
-  const Eigen::Matrix3d R_expected = ElementaryRotation(2, std::numbers::pi / 2) * ElementaryRotation(0, std::numbers::pi / 2);
+  const Eigen::Matrix3d R_expected =
+      ElementaryRotation(2, std::numbers::pi / 2) * ElementaryRotation(0, std::numbers::pi / 2);
   EXPECT_LT((R - R_expected).norm(), 1e-12);
-  EXPECT_LT((p - (Eigen::Vector3d(1, 2, 3) - R_expected * Eigen::Vector3d(0.5, 0, 0))).norm(), 1e-12);
+  EXPECT_LT((p - (Eigen::Vector3d(1, 2, 3) - R_expected * Eigen::Vector3d(0.5, 0, 0))).norm(),
+            1e-12);
 }
 
 TEST(CompileTest, FreeJointPositionVelocityAndLock) {
@@ -127,7 +130,9 @@ TEST(CompileTest, SystemVelocityMovesTheWholeSystem) {
 )");
   ASSERT_TRUE(c.model) << Lines(c.diag);
   const std::string warnings = Lines(c.diag);
-  EXPECT_NE(warnings.find("'Sled_jnt' cannot give its system the whole velocity"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("'Sled_jnt' cannot give its system the whole velocity"),
+            std::string::npos)
+      << warnings;
   EXPECT_EQ(warnings.find("'Car_jnt'"), std::string::npos) << warnings;
   const Model& m = *c.model;
   const State s = MakeInitialState(m);
@@ -135,7 +140,8 @@ TEST(CompileTest, SystemVelocityMovesTheWholeSystem) {
   ForwardKinematics(m, s, kin);
   const Eigen::Vector3d V(-8.89, 0, 0.1), W(0, 0.2, 0.5), centre(1, 0, 0.5);
   auto body = [&](const std::string& name) {
-    return static_cast<BodyIndex>(std::find(m.body_name.begin(), m.body_name.end(), name) - m.body_name.begin());
+    return static_cast<BodyIndex>(std::find(m.body_name.begin(), m.body_name.end(), name) -
+                                  m.body_name.begin());
   };
   auto velocity = [&](BodyIndex b) {  // [w; v of the body origin], reference axes
     const LinkIndex l = m.body_link[b];
@@ -150,7 +156,8 @@ TEST(CompileTest, SystemVelocityMovesTheWholeSystem) {
   EXPECT_LT((car.tail<3>() - (V + W.cross(p_car - centre))).norm(), 1e-12);
   // The wheel: the rigid motion at its origin plus its spin of 3 rad/s about its axle.
   const auto [wheel, p_wheel] = velocity(body("Wheel_bod"));
-  const Eigen::Vector3d axle = ElementaryRotation(2, 0.3) * Eigen::Vector3d(1, 0, 0);  // REVO turns about x
+  const Eigen::Vector3d axle =
+      ElementaryRotation(2, 0.3) * Eigen::Vector3d(1, 0, 0);  // REVO turns about x
   EXPECT_LT((wheel.head<3>() - (W + 3.0 * axle)).norm(), 1e-12);
   EXPECT_LT((wheel.tail<3>() - (V + W.cross(p_wheel - centre))).norm(), 1e-12);
   // The sled moves along its joint's x axis only.
@@ -170,7 +177,8 @@ TEST(CompileTest, SystemVelocityErrorsNameTheElementAndJoint) {
 )",
                                    "top.xml");
   EXPECT_FALSE(top.model);
-  EXPECT_NE(Lines(top.diag).find("top.xml:7: error: INITIAL.MB_VEL belongs inside the SYSTEM.MODEL it sets moving"),
+  EXPECT_NE(Lines(top.diag).find(
+                "top.xml:7: error: INITIAL.MB_VEL belongs inside the SYSTEM.MODEL it sets moving"),
             std::string::npos)
       << Lines(top.diag);
   const Compiled attached = CompileText(std::string(kHeader) + R"(<SYSTEM.MODEL ID="1" NAME="Car">
@@ -188,9 +196,11 @@ TEST(CompileTest, SystemVelocityErrorsNameTheElementAndJoint) {
                                         "attached.xml");
   EXPECT_FALSE(attached.model);
   const std::string lines = Lines(attached.diag);
-  EXPECT_NE(lines.find("attached.xml:11: error: INITIAL.MB_VEL: joint 'Human_jnt' hangs the system from another "
-                       "system's body"),
-            std::string::npos)
+  EXPECT_NE(
+      lines.find(
+          "attached.xml:11: error: INITIAL.MB_VEL: joint 'Human_jnt' hangs the system from another "
+          "system's body"),
+      std::string::npos)
       << lines;
   EXPECT_EQ(lines.find("no joint on the reference space"), std::string::npos) << lines;
 }
@@ -220,10 +230,13 @@ TEST(CompileTest, OutputErrorsNameTheElement) {
 )",
                                  "out.xml");
   const std::string lines = Lines(c.diag);
-  EXPECT_NE(lines.find("out.xml:9: warning: CORRECT_AX=\"ON\" applies to LIN_ACC only; ignored"), std::string::npos)
+  EXPECT_NE(lines.find("out.xml:9: warning: CORRECT_AX=\"ON\" applies to LIN_ACC only; ignored"),
+            std::string::npos)
       << lines;
   EXPECT_NE(lines.find("out.xml:20: error: OUTPUT_CONTACT 'Cnt'"), std::string::npos) << lines;
-  EXPECT_NE(lines.find("CRDSYS=\"BODY\" needs the BODY whose axes the forces are in"), std::string::npos) << lines;
+  EXPECT_NE(lines.find("CRDSYS=\"BODY\" needs the BODY whose axes the forces are in"),
+            std::string::npos)
+      << lines;
   EXPECT_FALSE(c.model);
 }
 
@@ -236,18 +249,22 @@ TEST(CompileTest, OutputColumnsAreNamedByOneRule) {
 <JOINT.FREE NAME="Aj"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="A"/></JOINT.FREE>
 <OUTPUT_JOINT_DOF NAME="Aj_jps" JOINT_LIST="Aj"/>
 )";
-  const Compiled c = CompileText(std::string(kHeader) + R"(<CONTROL_OUTPUT TIME_STEP="1e-3">
+  const Compiled c = CompileText(
+      std::string(kHeader) + R"(<CONTROL_OUTPUT TIME_STEP="1e-3">
 <TIME_HISTORY_MB BODY_OUTPUT_LIST="ALL" JOINT_DOF_OUTPUT_LIST="ALL"/>
 </CONTROL_OUTPUT>
-<SYSTEM.MODEL ID="1" NAME="S">)" + system + R"(<OUTPUT_BODY NAME="A_lvl" SIGNAL_TYPE="LIN_VEL"><CRDSYS_OBJECT_1.MB BODY="A"/></OUTPUT_BODY>
+<SYSTEM.MODEL ID="1" NAME="S">)" +
+          system +
+          R"(<OUTPUT_BODY NAME="A_lvl" SIGNAL_TYPE="LIN_VEL"><CRDSYS_OBJECT_1.MB BODY="A"/></OUTPUT_BODY>
 </SYSTEM.MODEL>
-<SYSTEM.MODEL ID="2" NAME="T">)" + system + R"(<BODY.RIGID NAME="B" MASS="1" INERTIA="1 1 1 0 0 0"/>
+<SYSTEM.MODEL ID="2" NAME="T">)" +
+          system + R"(<BODY.RIGID NAME="B" MASS="1" INERTIA="1 1 1 0 0 0"/>
 <JOINT.REVO NAME="Bj"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="B"/></JOINT.REVO>
 <OUTPUT_JOINT_DOF NAME="Bj_jps" JOINT_LIST="Bj"/>
 </SYSTEM.MODEL>
 </MADYMO>
 )",
-                                 "names.xml");
+      "names.xml");
   ASSERT_TRUE(c.model) << Lines(c.diag);
   std::map<std::string, std::set<std::string>> signals;  // family -> signals
   for (const OutputFileSpec& f : c.model->output_files) {
@@ -287,8 +304,9 @@ TEST(CompileTest, GeneralisedCoordinatesAreRefused) {
 </MADYMO>
 )");
   EXPECT_FALSE(c.model);
-  EXPECT_EQ(Lines(c.diag), "deck.xml:6: error: Q1: generalised coordinates are not read by the solver; give "
-                           "the position as D1..D3 and R1..R3 (or ORIENT)\n");
+  EXPECT_EQ(Lines(c.diag),
+            "deck.xml:6: error: Q1: generalised coordinates are not read by the solver; give "
+            "the position as D1..D3 and R1..R3 (or ORIENT)\n");
 }
 
 // The compound pendulum of a deck: period 2 pi sqrt(I_pivot / (m g l)) within 0.5 %,
@@ -324,7 +342,8 @@ TEST(CompileTest, PendulumPeriodThroughTheDeck) {
   }
   ASSERT_EQ(crossings.size(), 3u);
   const double T = (crossings[2] - crossings[0]) / 2;
-  const double T_exact = 2 * std::numbers::pi * std::sqrt((0.036 + 1.2 * 0.09) / (1.2 * 9.80665 * 0.3));
+  const double T_exact =
+      2 * std::numbers::pi * std::sqrt((0.036 + 1.2 * 0.09) / (1.2 * 9.80665 * 0.3));
   EXPECT_NEAR(T / T_exact, 1.0, 0.005);
 }
 

@@ -19,8 +19,9 @@ using testing::CompileText;
 using testing::Lines;
 
 std::string Linear(const std::string& name, double slope) {
-  return "<FUNCTION.XY NAME=\"" + name + "\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 0\n1 " +
-         std::to_string(slope) + "\n]]></TABLE></FUNCTION.XY>\n";
+  return "<FUNCTION.XY NAME=\"" + name +
+         "\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 0\n1 " + std::to_string(slope) +
+         "\n]]></TABLE></FUNCTION.XY>\n";
 }
 
 const std::string kGravity = testing::GravityElements();
@@ -91,9 +92,11 @@ TEST(ContactTest, StiffContactIsWarnedAbout) {
   ASSERT_TRUE(c.model) << Lines(c.diag);
   Diagnostics d;
   CheckStability(*c.model, d);
-  EXPECT_EQ(Lines(d), "deck.xml:17: warning: contact 'Ball_Floor': stiffness 1e+08 is beyond the stability limit "
-                      "8e+06 of the time step 0.001 s for the reduced mass 2 kg of its lightest pair; the run may "
-                      "become unstable\n");
+  EXPECT_EQ(
+      Lines(d),
+      "deck.xml:17: warning: contact 'Ball_Floor': stiffness 1e+08 is beyond the stability limit "
+      "8e+06 of the time step 0.001 s for the reduced mass 2 kg of its lightest pair; the run may "
+      "become unstable\n");
 }
 
 TEST(ContactTest, CombinedCharacteristicsActInSeries) {
@@ -123,7 +126,8 @@ TEST(ContactTest, CombinedCharacteristicsActInSeries) {
   const Data d = Settle(*c.model, s, 1.0);
   const double expected = mass * g * (1 / k1 + 1 / k2);
   EXPECT_NEAR(d.loads.contact_penetration[0], expected, 2e-3 * expected);
-  EXPECT_NEAR(s.q[0], 0.16 - expected, 1e-6);  // the ball's centre above the base's top (0.1 + 0.06)
+  EXPECT_NEAR(s.q[0], 0.16 - expected,
+              1e-6);  // the ball's centre above the base's top (0.1 + 0.06)
 }
 
 // A puck sliding on a floor with Coulomb friction mu decelerates at mu g and stops after
@@ -155,7 +159,6 @@ TEST(ContactTest, FrictionStopsASlidingBody) {
   EXPECT_NEAR(s.v[3], 0.0, 0.02);  // stopped (linear velocity of the free joint, x)
 }
 
-
 // Two balls that overlap by more than the smaller one's diameter have passed through each
 // other: the step says so, naming the contact, the surfaces, their bodies and the time.
 // A surface without the CHAR its CONTACT_TYPE needs is a compile error at the contact.
@@ -168,10 +171,12 @@ std::string OverlapDeck(const std::string& ball_char) {
 <JOINT.BRAC NAME="Big_jnt"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="Big"/></JOINT.BRAC>
 <JOINT.FREE NAME="Small_jnt"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="Small"/></JOINT.FREE>
 <INITIAL.JOINT_POS JOINT="Small_jnt" D1="0.02"/>
-<SURFACE.ELLIPSOID NAME="Big_ell" SEMI_AXIS="0.1 0.1 0.1")" + ball_char + R"(><CRDSYS_OBJECT_1.MB BODY="Big"/></SURFACE.ELLIPSOID>
+<SURFACE.ELLIPSOID NAME="Big_ell" SEMI_AXIS="0.1 0.1 0.1")" +
+         ball_char + R"(><CRDSYS_OBJECT_1.MB BODY="Big"/></SURFACE.ELLIPSOID>
 <SURFACE.ELLIPSOID NAME="Small_ell" SEMI_AXIS="0.05 0.05 0.05"><CRDSYS_OBJECT_1.MB BODY="Small"/></SURFACE.ELLIPSOID>
 <CHARACTERISTIC.CONTACT NAME="Soft" LOAD_FUNC="k_fun"/>
-)" + Linear("k_fun", 1e4) + R"(</SYSTEM.MODEL>
+)" + Linear("k_fun", 1e4) +
+         R"(</SYSTEM.MODEL>
 <CONTACT.MB_MB NAME="Overlap" MASTER_SURFACE="/S/Big_ell" SLAVE_SURFACE="/S/Small_ell">
   <CONTACT_FORCE.CHAR CONTACT_TYPE="MASTER"/>
 </CONTACT.MB_MB>
@@ -185,8 +190,10 @@ TEST(ContactTest, PassingThroughStopsTheStep) {
   State s = MakeInitialState(*c.model);
   Data d;
   EXPECT_EQ(Step(*c.model, s, d),
-            "unbounded penetration at t = 0 s: contact 'Overlap' (deck.xml:18), surface 'Big_ell' of body 'Big' "
-            "against 'Small_ell' of body 'Small' penetrates deeper than the thinner solid is thick (one passed through "
+            "unbounded penetration at t = 0 s: contact 'Overlap' (deck.xml:18), surface 'Big_ell' "
+            "of body 'Big' "
+            "against 'Small_ell' of body 'Small' penetrates deeper than the thinner solid is thick "
+            "(one passed through "
             "the other)");
 }
 
@@ -198,16 +205,19 @@ TEST(ContactTest, ChoiceAttributesTakeDefines) {
   deck.replace(deck.find(type), type.size(), "CONTACT_TYPE=\"#ct\"");
   deck.replace(deck.find("<SYSTEM.MODEL"), 0, "<DEFINE VAR_NAME=\"ct\" VALUE=\"MASTER\"/>\n");
   const auto c = CompileText(deck);
-  ASSERT_TRUE(c.model) << Lines(c.diag);  // read raw, "#ct" was taken as COMBINED: Small_ell has no CHAR
+  ASSERT_TRUE(c.model) << Lines(
+      c.diag);  // read raw, "#ct" was taken as COMBINED: Small_ell has no CHAR
   EXPECT_EQ(c.model->contact_pairs.size(), 1u);
 }
 
 TEST(ContactTest, SurfaceWithoutCharacteristicIsAnError) {
   const auto c = CompileText(OverlapDeck(""));
   EXPECT_FALSE(c.model);
-  EXPECT_NE(Lines(c.diag).find("deck.xml:18: error: CONTACT.MB_MB 'Overlap': SURFACE.ELLIPSOID 'Big_ell' has no CHAR, "
-                               "which its CONTACT_TYPE needs"),
-            std::string::npos)
+  EXPECT_NE(
+      Lines(c.diag).find(
+          "deck.xml:18: error: CONTACT.MB_MB 'Overlap': SURFACE.ELLIPSOID 'Big_ell' has no CHAR, "
+          "which its CONTACT_TYPE needs"),
+      std::string::npos)
       << Lines(c.diag);
 }
 
@@ -219,17 +229,25 @@ TEST(ContactTest, ContactOutputSumsAndTurnsIntoBodyAxes) {
   std::string balls;
   for (int i = 1; i <= 2; ++i) {
     const std::string b = "Ball" + std::to_string(i);
-    balls += "<BODY.RIGID NAME=\"" + b + "\" MASS=\"" + std::to_string(i + 1) + "\" INERTIA=\"0.01 0.01 0.01 0 0 0\"/>\n"
-             "<JOINT.FREE NAME=\"" + b + "_jnt\"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY=\"" + b + "\"/></JOINT.FREE>\n"
-             "<INITIAL.JOINT_POS JOINT=\"" + b + "_jnt\" D1=\"" + std::to_string(0.5 * i) + "\" D3=\"0.1\"" +
-             (i == 1 ? " R1=\"pi/2\"" : "") + "/>\n"
-             "<SURFACE.ELLIPSOID NAME=\"" + b + "_ell\" SEMI_AXIS=\"0.1 0.1 0.1\" CHAR=\"Soft\"><CRDSYS_OBJECT_1.MB BODY=\"" + b +
+    balls += "<BODY.RIGID NAME=\"" + b + "\" MASS=\"" + std::to_string(i + 1) +
+             "\" INERTIA=\"0.01 0.01 0.01 0 0 0\"/>\n"
+             "<JOINT.FREE NAME=\"" +
+             b + "_jnt\"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY=\"" + b +
+             "\"/></JOINT.FREE>\n"
+             "<INITIAL.JOINT_POS JOINT=\"" +
+             b + "_jnt\" D1=\"" + std::to_string(0.5 * i) + "\" D3=\"0.1\"" +
+             (i == 1 ? " R1=\"pi/2\"" : "") +
+             "/>\n"
+             "<SURFACE.ELLIPSOID NAME=\"" +
+             b + "_ell\" SEMI_AXIS=\"0.1 0.1 0.1\" CHAR=\"Soft\"><CRDSYS_OBJECT_1.MB BODY=\"" + b +
              "\"/></SURFACE.ELLIPSOID>\n";
   }
   std::string contacts;
   for (int i = 1; i <= 2; ++i) {
-    contacts += "<CONTACT.MB_MB NAME=\"C" + std::to_string(i) + "\" MASTER_SURFACE=\"/S/Ball" + std::to_string(i) +
-                "_ell\" SLAVE_SURFACE=\"/Ground/Floor_pln\" DAMP_COEF=\"300\"><CONTACT_FORCE.CHAR CONTACT_TYPE=\"MASTER\"/></CONTACT.MB_MB>\n";
+    contacts += "<CONTACT.MB_MB NAME=\"C" + std::to_string(i) + "\" MASTER_SURFACE=\"/S/Ball" +
+                std::to_string(i) +
+                "_ell\" SLAVE_SURFACE=\"/Ground/Floor_pln\" DAMP_COEF=\"300\"><CONTACT_FORCE.CHAR "
+                "CONTACT_TYPE=\"MASTER\"/></CONTACT.MB_MB>\n";
   }
   const auto c = CompileText(R"(<MADYMO>
 <CONTROL_ANALYSIS.TIME TIME_END="1" TIME_STEP="1e-4"/>

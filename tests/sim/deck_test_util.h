@@ -37,8 +37,10 @@ inline std::string Lines(const Diagnostics& d) {
 // Top-level elements for gravity along -z on every system: a constant table and the
 // LOAD.SYSTEM_ACC that uses it.
 inline std::string GravityElements(const std::string& g = "9.81") {
-  return "<FUNCTION.XY NAME=\"g\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 -" + g + "\n1 -" + g +
-         "\n]]></TABLE></FUNCTION.XY>\n<LOAD.SYSTEM_ACC NAME=\"Gravity\" SYSTEM_LIST=\"ALL\" AZ_FUNC=\"g\"/>\n";
+  return "<FUNCTION.XY NAME=\"g\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 -" + g + "\n1 -" +
+         g +
+         "\n]]></TABLE></FUNCTION.XY>\n<LOAD.SYSTEM_ACC NAME=\"Gravity\" SYSTEM_LIST=\"ALL\" "
+         "AZ_FUNC=\"g\"/>\n";
 }
 
 // The three-body chain of the solver tests, to go inside a SYSTEM.MODEL: a free root on a
@@ -51,8 +53,10 @@ inline std::string ChainElements(const std::string& rot_damp, const std::string&
 <JOINT.FREE NAME="Root_jnt"><CRDSYS_OBJECT_1.REF POS="0 0 1"/><CRDSYS_OBJECT_2.MB BODY="A"/></JOINT.FREE>
 <JOINT.SPHE NAME="AB_jnt"><CRDSYS_OBJECT_1.MB BODY="A" POS="0 0 -0.2"/><CRDSYS_OBJECT_2.MB BODY="B"/></JOINT.SPHE>
 <JOINT.UNIV NAME="BC_jnt"><CRDSYS_OBJECT_1.MB BODY="B" POS="0 0 -0.3"/><CRDSYS_OBJECT_2.MB BODY="C"/></JOINT.UNIV>
-<CHARACTERISTIC.LOAD NAME="Rot" LOAD_FUNC="rot_fun" DAMP_COEF=")" + rot_damp + R"("/>
-<CHARACTERISTIC.LOAD NAME="Lin" LOAD_FUNC="lin_fun" DAMP_COEF=")" + lin_damp + R"("/>
+<CHARACTERISTIC.LOAD NAME="Rot" LOAD_FUNC="rot_fun" DAMP_COEF=")" +
+         rot_damp + R"("/>
+<CHARACTERISTIC.LOAD NAME="Lin" LOAD_FUNC="lin_fun" DAMP_COEF=")" +
+         lin_damp + R"("/>
 <FUNCTION.XY NAME="rot_fun"><TABLE TYPE="XY_PAIR"><![CDATA[
 | XI YI |
 -3 -30

@@ -76,7 +76,8 @@ TEST(DynamicsTest, HangingPendulumConstraintForce) {
   m.joint_name.push_back("Hinge");
   const LinkIndex l = m.AddLink(kWorld, Primitive::kRevoluteX, {}, 0);
   const double mass = 2.0, len = 0.8, r = 0.01;
-  const Eigen::Matrix3d Ic = Eigen::Vector3d(mass * len * len / 100, mass * r * r, mass * len * len / 100).asDiagonal();
+  const Eigen::Matrix3d Ic =
+      Eigen::Vector3d(mass * len * len / 100, mass * r * r, mass * len * len / 100).asDiagonal();
   m.AddBody("Bob", l, {}, mass, Eigen::Vector3d(0, 0, -len), Ic);
   m.ResetInitialState();
   const double g = 9.81;

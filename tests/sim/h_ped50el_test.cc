@@ -7,11 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <regex>
 #include <sstream>
-#include <cmath>
-#include <initializer_list>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,7 +33,8 @@ std::string ReferencePostureDeck() {
   text << in.rdbuf();
   std::string deck = text.str();
   static const std::regex rotation(R"((R[123])="[^"]*")");
-  for (size_t at = deck.find("<INITIAL.JOINT_POS"); at != std::string::npos; at = deck.find("<INITIAL.JOINT_POS", at + 1)) {
+  for (size_t at = deck.find("<INITIAL.JOINT_POS"); at != std::string::npos;
+       at = deck.find("<INITIAL.JOINT_POS", at + 1)) {
     const size_t end = deck.find("/>", at);
     const std::string element = std::regex_replace(deck.substr(at, end - at), rotation, "$1=\"0\"");
     deck.replace(at, end - at, element);
@@ -76,11 +77,13 @@ class PedestrianTest : public ::testing::Test {
     const Eigen::Matrix3d R_WJ = (model_->link_X_tree[l] * kin.X_link_world[parent]).R();
     const Eigen::Vector3d axis = R_WJ.transpose() * Eigen::Vector3d::UnitY();
     const Eigen::Quaterniond r(Eigen::AngleAxisd(angle, axis));
-    double* q = s.q.data() + model_->link_q[l] + (model_->link_primitive[l] == Primitive::kFree ? 3 : 0);
+    double* q =
+        s.q.data() + model_->link_q[l] + (model_->link_primitive[l] == Primitive::kFree ? 3 : 0);
     q[0] = r.w(), q[1] = r.x(), q[2] = r.y(), q[3] = r.z();
   }
   // The farthest extent of the named ellipsoids along direction d [m].
-  double Extent(const State& s, std::initializer_list<const char*> names, const Eigen::Vector3d& d) const {
+  double Extent(const State& s, std::initializer_list<const char*> names,
+                const Eigen::Vector3d& d) const {
     Kinematics kin;
     ForwardKinematics(*model_, s, kin);
     double best = -INFINITY;
@@ -125,14 +128,16 @@ TEST_F(PedestrianTest, StandingHeightAndShoulderBreadthAreTable51) {
 TEST_F(PedestrianTest, SeatedHeightAndKneeHeightAreTable51) {
   State s = MakeInitialState(*model_);
   for (const char* side : {"L", "R"}) {
-    Pitch(s, std::string("Hip") + side + "_jnt", -M_PI / 2);   // thighs forward
-    Pitch(s, std::string("Knee") + side + "_jnt", M_PI / 2);   // shanks down again
+    Pitch(s, std::string("Hip") + side + "_jnt", -M_PI / 2);  // thighs forward
+    Pitch(s, std::string("Knee") + side + "_jnt", M_PI / 2);  // shanks down again
   }
   // Seated height: vertex above the seat, the lowest point of the buttocks and thighs.
   const double top = Extent(s, {"Head_ell"}, kUp);
-  const double seat = -Extent(s, {"PelvisLateral_ell", "HipL_ell", "HipR_ell", "LegUp1L_ell", "LegUp1R_ell",
-                                  "LegUp2L_ell", "LegUp2R_ell", "LegUp3L_ell", "LegUp3R_ell"},
-                              kDown);
+  const double seat =
+      -Extent(s,
+              {"PelvisLateral_ell", "HipL_ell", "HipR_ell", "LegUp1L_ell", "LegUp1R_ell",
+               "LegUp2L_ell", "LegUp2R_ell", "LegUp3L_ell", "LegUp3R_ell"},
+              kDown);
   EXPECT_NEAR(top - seat, 0.92, 0.01 * 0.92);
   // Knee height: sole of the foot to the top of the knee.
   const double knee_top = Extent(s, {"LegUp3L_ell", "LegLow1L_ell"}, kUp);
@@ -158,23 +163,30 @@ TEST_F(PedestrianTest, FractureJointsReleaseWhenTheirLoadsPassTable53) {
     bool lateral_only;
     int released;
   };
-  for (const Case& c : {Case{"AY", "50", false, 0}, Case{"AY", "3000", false, 8}, Case{"AX", "50", false, 0},
-                        Case{"AX", "3000", false, 8}, Case{"AY", "3000", true, 8}, Case{"AX", "3000", true, 0}}) {
-    const std::string what = std::string(c.axis) + " " + c.field + (c.lateral_only ? " lateral-only" : "");
+  for (const Case& c :
+       {Case{"AY", "50", false, 0}, Case{"AY", "3000", false, 8}, Case{"AX", "50", false, 0},
+        Case{"AX", "3000", false, 8}, Case{"AY", "3000", true, 8}, Case{"AX", "3000", true, 0}}) {
+    const std::string what =
+        std::string(c.axis) + " " + c.field + (c.lateral_only ? " lateral-only" : "");
     std::string deck = text.str();
     if (c.lateral_only) {
-      for (const auto& [name, comp] : {std::pair{"FractTorqueComp", "X"}, std::pair{"FractForceComp", "Y"}}) {
+      for (const auto& [name, comp] :
+           {std::pair{"FractTorqueComp", "X"}, std::pair{"FractForceComp", "Y"}}) {
         const std::string define = std::string("VAR_NAME=\"") + name + "\"\n         VALUE=\"XY\"";
         const size_t at = deck.find(define);
         ASSERT_NE(at, std::string::npos) << name;
-        deck.replace(at, define.size(), std::string("VAR_NAME=\"") + name + "\"\n         VALUE=\"" + comp + "\"");
+        deck.replace(at, define.size(),
+                     std::string("VAR_NAME=\"") + name + "\"\n         VALUE=\"" + comp + "\"");
       }
     }
-    deck.insert(deck.rfind("</MADYMO>"), std::string(R"(<FUNCTION.XY NAME="Field_fun"><TABLE TYPE="XY_PAIR"><![CDATA[
+    deck.insert(deck.rfind("</MADYMO>"),
+                std::string(R"(<FUNCTION.XY NAME="Field_fun"><TABLE TYPE="XY_PAIR"><![CDATA[
 | XI YI |
-0 )") + c.field + "\n1 " + c.field + R"(
+0 )") + c.field + "\n1 " +
+                    c.field + R"(
 ]]></TABLE></FUNCTION.XY>
-<LOAD.SYSTEM_ACC NAME="Field" SYSTEM_LIST="ALL" )" + c.axis + R"(_FUNC="Field_fun"/>
+<LOAD.SYSTEM_ACC NAME="Field" SYSTEM_LIST="ALL" )" +
+                    c.axis + R"(_FUNC="Field_fun"/>
 )");
     const std::string path = ::testing::TempDir() + "/h_ped50el_fracture.xml";
     std::ofstream(path) << deck;
@@ -192,8 +204,8 @@ TEST_F(PedestrianTest, FractureJointsReleaseWhenTheirLoadsPassTable53) {
       if (s.locked[j]) continue;
       ++released;
       const std::string& name = m->joint_name[j];
-      EXPECT_TRUE(name == "LegUp3LCL_jnt" || name == "LegUp3LCR_jnt" || (name.starts_with("LegLow") &&
-                                                                         name.find("LC") != std::string::npos))
+      EXPECT_TRUE(name == "LegUp3LCL_jnt" || name == "LegUp3LCR_jnt" ||
+                  (name.starts_with("LegLow") && name.find("LC") != std::string::npos))
           << name << " (" << what << ")";
     }
     EXPECT_EQ(released, c.released) << what;
@@ -206,14 +218,27 @@ TEST_F(PedestrianTest, FractureJointsReleaseWhenTheirLoadsPassTable53) {
 TEST_F(PedestrianTest, PositioningJointsTurnAsTable57Says) {
   std::stringstream text;
   text << ReferencePostureDeck();
-  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(),
+                        Z = Eigen::Vector3d::UnitZ();
   const std::vector<std::pair<std::string, std::vector<Eigen::Vector3d>>> table = {
-      {"Human_jnt", {X, Y, Z}},          {"LumbarLow-LumbarUp_jnt", {-Z, Y, X}}, {"LumbarUp-TorsoUp_jnt", {X, Y, Z}},
-      {"TorsoUp-NeckLow_jnt", {Y}},      {"NeckLow-NeckUp_jnt", {X, Y, Z}},      {"NeckUp-Head_jnt", {X, Y, Z}},
-      {"HipL_jnt", {X, Y, Z}},           {"KneeL_jnt", {Y, -X, Z}},              {"AnkleL_jnt", {Z, X, Y}},
-      {"ShoulderL_jnt", {Y, X}},         {"ElbowL_jnt", {Z, Y}},                 {"WristL_jnt", {Z, X}},
-      {"HipR_jnt", {X, Y, Z}},           {"KneeR_jnt", {Y, -X, Z}},              {"AnkleR_jnt", {Z, X, Y}},
-      {"ShoulderR_jnt", {Y, X}},         {"ElbowR_jnt", {Z, Y}},                 {"WristR_jnt", {Z, X}}};
+      {"Human_jnt", {X, Y, Z}},
+      {"LumbarLow-LumbarUp_jnt", {-Z, Y, X}},
+      {"LumbarUp-TorsoUp_jnt", {X, Y, Z}},
+      {"TorsoUp-NeckLow_jnt", {Y}},
+      {"NeckLow-NeckUp_jnt", {X, Y, Z}},
+      {"NeckUp-Head_jnt", {X, Y, Z}},
+      {"HipL_jnt", {X, Y, Z}},
+      {"KneeL_jnt", {Y, -X, Z}},
+      {"AnkleL_jnt", {Z, X, Y}},
+      {"ShoulderL_jnt", {Y, X}},
+      {"ElbowL_jnt", {Z, Y}},
+      {"WristL_jnt", {Z, X}},
+      {"HipR_jnt", {X, Y, Z}},
+      {"KneeR_jnt", {Y, -X, Z}},
+      {"AnkleR_jnt", {Z, X, Y}},
+      {"ShoulderR_jnt", {Y, X}},
+      {"ElbowR_jnt", {Z, Y}},
+      {"WristR_jnt", {Z, X}}};
   ReadOptions options;
   options.include_dirs = {std::string(MANIKIN_SOURCE_DIR) + "/models"};
   const std::string path = ::testing::TempDir() + "/h_ped50el_positioning.xml";
@@ -232,17 +257,20 @@ TEST_F(PedestrianTest, PositioningJointsTurnAsTable57Says) {
       ASSERT_TRUE(m.has_value()) << joint;
       Kinematics kin;
       ForwardKinematics(*m, MakeInitialState(*m), kin);
-      const JointIndex j = static_cast<JointIndex>(std::find(m->joint_name.begin(), m->joint_name.end(), joint) -
-                                                   m->joint_name.begin());
+      const JointIndex j = static_cast<JointIndex>(
+          std::find(m->joint_name.begin(), m->joint_name.end(), joint) - m->joint_name.begin());
       const BodyIndex child = m->joint_child_body[j];
       LinkIndex pl = m->link_parent[m->joint_first_link[j]];
       while (pl != kWorld && m->link_body[pl] < 0) pl = m->link_parent[pl];
-      auto world = [&](BodyIndex b) { return (m->body_X_link[b] * kin.X_link_world[m->body_link[b]]).R(); };
-      const Eigen::Matrix3d R_parent = pl == kWorld ? Eigen::Matrix3d::Identity() : world(m->link_body[pl]);
+      auto world = [&](BodyIndex b) {
+        return (m->body_X_link[b] * kin.X_link_world[m->body_link[b]]).R();
+      };
+      const Eigen::Matrix3d R_parent =
+          pl == kWorld ? Eigen::Matrix3d::Identity() : world(m->link_body[pl]);
       const Eigen::AngleAxisd turn(R_parent.transpose() * world(child));
       EXPECT_NEAR(turn.angle(), 0.1, 1e-9) << joint << " R" << k + 1;
-      EXPECT_LT((turn.axis() - axes[k]).norm(), 1e-9) << joint << " R" << k + 1 << " turns about "
-                                                      << turn.axis().transpose();
+      EXPECT_LT((turn.axis() - axes[k]).norm(), 1e-9)
+          << joint << " R" << k + 1 << " turns about " << turn.axis().transpose();
     }
   }
 }
@@ -265,7 +293,8 @@ TEST_F(PedestrianTest, TheModelCanBeIncludedTwice) {
   swap("NAME=\"Pedestrian_50th\"", "NAME=\"Pedestrian_2\"");
   swap("POS=\"0 0 0.02\"", "POS=\"1.5 0 0.02\"");
   deck.insert(to, second);
-  deck.insert(deck.rfind("</MADYMO>"), R"(<LOAD.SYSTEM_ACC NAME="g" SYSTEM_LIST="ALL" AZ_FUNC="g_fun"/>
+  deck.insert(deck.rfind("</MADYMO>"),
+              R"(<LOAD.SYSTEM_ACC NAME="g" SYSTEM_LIST="ALL" AZ_FUNC="g_fun"/>
 <FUNCTION.XY NAME="g_fun"><TABLE TYPE="XY_PAIR"><![CDATA[
 | XI YI |
 0 -9.81
@@ -291,9 +320,10 @@ TEST_F(PedestrianTest, TheModelCanBeIncludedTwice) {
   int pairs = 0;
   for (BodyIndex b = 0; b < m->nbody(); ++b) {
     if (m->body_system[b] != "Pedestrian_50th") continue;
-    const auto it = std::find_if(m->body_name.begin(), m->body_name.end(), [&](const std::string& n) {
-      return n == m->body_name[b] && m->body_system[&n - m->body_name.data()] == "Pedestrian_2";
-    });
+    const auto it =
+        std::find_if(m->body_name.begin(), m->body_name.end(), [&](const std::string& n) {
+          return n == m->body_name[b] && m->body_system[&n - m->body_name.data()] == "Pedestrian_2";
+        });
     ASSERT_NE(it, m->body_name.end()) << m->body_name[b];
     const BodyIndex c = static_cast<BodyIndex>(it - m->body_name.begin());
     EXPECT_DOUBLE_EQ(m->body_mass[b], m->body_mass[c]) << m->body_name[b];

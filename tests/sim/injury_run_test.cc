@@ -47,7 +47,8 @@ RunResult RunDeck(const Model& m, const std::string& name) {
 
 // Compiles and runs `deck` as <name>.xml in its own directory; the PEAK rows (none, with a
 // failure, when the deck does not compile or the run stops). `run` gets the run's result.
-std::vector<PeakValue> RunPeaks(const std::string& deck, const std::string& name, RunResult* run = nullptr) {
+std::vector<PeakValue> RunPeaks(const std::string& deck, const std::string& name,
+                                RunResult* run = nullptr) {
   const auto c = CompileText(deck, name + ".xml");
   if (!c.model) {
     ADD_FAILURE() << Lines(c.diag);
@@ -74,15 +75,16 @@ const PeakValue& Find(const std::vector<PeakValue>& peaks, const std::string& na
 
 // A function table with a constant value.
 std::string Constant(const std::string& name, const std::string& value) {
-  return "<FUNCTION.XY NAME=\"" + name + "\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 " + value + "\n1 " +
-         value + "\n]]></TABLE></FUNCTION.XY>\n";
+  return "<FUNCTION.XY NAME=\"" + name + "\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 " +
+         value + "\n1 " + value + "\n]]></TABLE></FUNCTION.XY>\n";
 }
 
 // A free body in a constant field of 50 g along x: its acceleration is 50 g throughout.
 std::string SledDeck(const std::string& control) {
   return R"(<MADYMO>
 <CONTROL_ANALYSIS.TIME TIME_END="0.05" TIME_STEP="1e-5"/>
-)" + control + R"(
+)" + control +
+         R"(
 <SYSTEM.MODEL NAME="Sled">
 <BODY.RIGID NAME="Head" MASS="4.5" INERTIA="0.02 0.02 0.02 0 0 0"/>
 <JOINT.FREE NAME="Head_jnt"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="Head"/></JOINT.FREE>
@@ -112,9 +114,11 @@ TEST(InjuryRunTest, ConstantPulseGivesClosedFormHicAnd3ms) {
   ASSERT_TRUE(r.summary.completed) << r.summary.stop_reason << "\n" << r.log;
   const std::vector<PeakValue> peaks = ReadPeakCsv(r.dir + "/sled.peak.csv");
   ASSERT_EQ(peaks.size(), 4u);
-  EXPECT_NEAR(Find(peaks, "HIC15_inj").value, 0.015 * std::pow(50.0, 2.5), 1e-6 * 0.015 * std::pow(50.0, 2.5));
+  EXPECT_NEAR(Find(peaks, "HIC15_inj").value, 0.015 * std::pow(50.0, 2.5),
+              1e-6 * 0.015 * std::pow(50.0, 2.5));
   EXPECT_NEAR(Find(peaks, "HIC15_inj").t2 - Find(peaks, "HIC15_inj").t1, 0.015, 1e-9);
-  EXPECT_NEAR(Find(peaks, "HIC36_inj").value, 0.036 * std::pow(50.0, 2.5), 1e-6 * 0.036 * std::pow(50.0, 2.5));
+  EXPECT_NEAR(Find(peaks, "HIC36_inj").value, 0.036 * std::pow(50.0, 2.5),
+              1e-6 * 0.036 * std::pow(50.0, 2.5));
   EXPECT_NEAR(Find(peaks, "Con3ms_HeadCG_inj").value, 50.0, 1e-6);
   EXPECT_EQ(Find(peaks, "Con3ms_HeadCG_inj").unit, "g");
   EXPECT_NEAR(Find(peaks, "Cum3ms_HeadCG_inj").value, 50.0, 1e-6);
@@ -144,18 +148,21 @@ TEST(InjuryRunTest, CoarseOutputStepFiltersAtTheIntegrationStep) {
 </CONTROL_OUTPUT>)"),
                              "sled.xml");
   ASSERT_TRUE(c.model) << Lines(c.diag);
-  EXPECT_NE(Lines(c.diag).find("cannot be applied at the output time step"), std::string::npos) << Lines(c.diag);
+  EXPECT_NE(Lines(c.diag).find("cannot be applied at the output time step"), std::string::npos)
+      << Lines(c.diag);
   const RunResult r = RunDeck(*c.model, "sled_coarse");
   ASSERT_TRUE(r.summary.completed) << r.summary.stop_reason;
   const std::vector<PeakValue> peaks = ReadPeakCsv(r.dir + "/sled.peak.csv");
   // Evaluated on the 1e-5 s grid: 3 ms is 300 samples, and the window is exact.
-  EXPECT_NEAR(Find(peaks, "HIC15_inj").value, 0.015 * std::pow(50.0, 2.5), 1e-6 * 0.015 * std::pow(50.0, 2.5));
+  EXPECT_NEAR(Find(peaks, "HIC15_inj").value, 0.015 * std::pow(50.0, 2.5),
+              1e-6 * 0.015 * std::pow(50.0, 2.5));
   EXPECT_NEAR(Find(peaks, "Cum3ms_HeadCG_inj").value, 50.0, 1e-6);
   const auto h = ReadTimeHistory(r.dir + "/sled.lac.csv");
   ASSERT_TRUE(h.ok());
   EXPECT_EQ(h.value->time.size(), 51u);
 
-  const auto padded = CompileText(SledDeck(R"(<CONTROL_OUTPUT TIME_STEP="1e-4" PADDING_TIME="0.02"/>)"), "sled.xml");
+  const auto padded = CompileText(
+      SledDeck(R"(<CONTROL_OUTPUT TIME_STEP="1e-4" PADDING_TIME="0.02"/>)"), "sled.xml");
   ASSERT_TRUE(padded.model) << Lines(padded.diag);
   EXPECT_EQ(padded.model->padding_time, 0.02);
 
@@ -168,7 +175,8 @@ TEST(InjuryRunTest, CoarseOutputStepFiltersAtTheIntegrationStep) {
   const auto hr = ReadTimeHistory(rr.dir + "/sled.lac.csv");
   ASSERT_TRUE(hr.ok());
   EXPECT_EQ(hr.value->columns[0].filter, "NONE");
-  EXPECT_NE(Find(ReadPeakCsv(rr.dir + "/sled.peak.csv"), "HIC15_inj").inputs.find("(NONE)"), std::string::npos);
+  EXPECT_NE(Find(ReadPeakCsv(rr.dir + "/sled.peak.csv"), "HIC15_inj").inputs.find("(NONE)"),
+            std::string::npos);
 }
 
 // A 100 kg block whose centre lies 0.1 m ahead of a sliding joint along x, at rest in
@@ -251,7 +259,8 @@ TEST(InjuryRunTest, FreeFallGivesClosedFormVcAndCti) {
   EXPECT_EQ(vc.unit, "m/s");
   const CtiIntercepts& cti = FindCtiIntercepts("hybrid3_50m");
   const double d_end = kG * dt * dt * (0.1 / dt) * (0.1 / dt + 1) / 2;
-  EXPECT_NEAR(Find(peaks, "CTISternum_inj").value, 1.0 / cti.acceleration_g + d_end / cti.deflection, 1e-6);
+  EXPECT_NEAR(Find(peaks, "CTISternum_inj").value,
+              1.0 / cti.acceleration_g + d_end / cti.deflection, 1e-6);
 }
 
 // An output step that is not a multiple of the integration step gives an uneven grid: the
@@ -264,7 +273,8 @@ TEST(InjuryRunTest, UnevenOutputGridIsLeftUnfilteredAndSaysSo) {
   ASSERT_TRUE(c.model) << Lines(c.diag);
   const RunResult r = RunDeck(*c.model, "sled_uneven");
   ASSERT_TRUE(r.summary.completed) << r.summary.stop_reason;
-  EXPECT_NE(r.log.find("warning: sled.lac.csv is left unfiltered: channel HeadCG_lac X (CFC1000): the sample interval at"),
+  EXPECT_NE(r.log.find("warning: sled.lac.csv is left unfiltered: channel HeadCG_lac X (CFC1000): "
+                       "the sample interval at"),
             std::string::npos)
       << r.log;
   const auto h = ReadTimeHistory(r.dir + "/sled.lac.csv");
@@ -272,7 +282,8 @@ TEST(InjuryRunTest, UnevenOutputGridIsLeftUnfilteredAndSaysSo) {
   EXPECT_EQ(h.value->columns[0].filter, "NONE");
   const std::vector<PeakValue> peaks = ReadPeakCsv(r.dir + "/sled.peak.csv");
   EXPECT_TRUE(std::isnan(Find(peaks, "Con3ms_HeadCG_inj").value));
-  EXPECT_NE(Find(peaks, "Con3ms_HeadCG_inj").note.find("uniform grid"), std::string::npos) << Find(peaks, "Con3ms_HeadCG_inj").note;
+  EXPECT_NE(Find(peaks, "Con3ms_HeadCG_inj").note.find("uniform grid"), std::string::npos)
+      << Find(peaks, "Con3ms_HeadCG_inj").note;
 }
 
 // A run too short for the 3 ms window: the criterion's row says why, the others are there.
@@ -297,7 +308,8 @@ TEST(InjuryRunTest, WrongInputsAreDeckErrors) {
   deck.replace(deck.find("SIGNAL_TYPE=\"LIN_ACC\""), 21, "SIGNAL_TYPE=\"LIN_VEL\"");
   const auto c = CompileText(deck, "sled.xml");
   EXPECT_FALSE(c.model);
-  EXPECT_NE(Lines(c.diag).find("whose SIGNAL_TYPE is \"LIN_VEL\"; it needs LIN_ACC"), std::string::npos)
+  EXPECT_NE(Lines(c.diag).find("whose SIGNAL_TYPE is \"LIN_VEL\"; it needs LIN_ACC"),
+            std::string::npos)
       << Lines(c.diag);
 
   const auto n = CompileText(R"(<MADYMO>
@@ -314,17 +326,27 @@ TEST(InjuryRunTest, WrongInputsAreDeckErrors) {
                              "nij.xml");
   EXPECT_FALSE(n.model);
   EXPECT_NE(Lines(n.diag).find("nij.xml:8:"), std::string::npos) << Lines(n.diag);
-  EXPECT_NE(Lines(n.diag).find("no intercepts for 'hybrid3_99m' (known: hybrid3_50m"), std::string::npos)
+  EXPECT_NE(Lines(n.diag).find("no intercepts for 'hybrid3_99m' (known: hybrid3_50m"),
+            std::string::npos)
       << Lines(n.diag);
 }
 
 // The PEAK CSV reads back what was written, quoting included; malformed files are errors
 // with the line.
 TEST(InjuryRunTest, PeakCsvRoundTripsAndRejectsBadRows) {
-  std::vector<PeakValue> peaks = {
-      {.criterion = "HIC15_inj", .element = "INJURY.HIC", .value = 123.456789012345, .unit = "-", .t1 = 0.0101,
-       .t2 = 0.0251, .inputs = "HeadCG_lac(CFC1000)", .note = "window 0.015 s, \"quoted\""},
-      {.criterion = "X", .element = "INJURY.CTI", .value = std::nan(""), .has_times = false, .note = "not evaluated"}};
+  std::vector<PeakValue> peaks = {{.criterion = "HIC15_inj",
+                                   .element = "INJURY.HIC",
+                                   .value = 123.456789012345,
+                                   .unit = "-",
+                                   .t1 = 0.0101,
+                                   .t2 = 0.0251,
+                                   .inputs = "HeadCG_lac(CFC1000)",
+                                   .note = "window 0.015 s, \"quoted\""},
+                                  {.criterion = "X",
+                                   .element = "INJURY.CTI",
+                                   .value = std::nan(""),
+                                   .has_times = false,
+                                   .note = "not evaluated"}};
   const std::string text = FormatPeakCsv("test", peaks);
   const std::vector<PeakValue> back = ParsePeakCsv(text, "p.csv");
   ASSERT_EQ(back.size(), 2u);
@@ -337,7 +359,8 @@ TEST(InjuryRunTest, PeakCsvRoundTripsAndRejectsBadRows) {
     ParsePeakCsv(text + "HIC,INJURY.HIC,abc,-,0,0,,\n", "p.csv");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("p.csv:6: value 'abc' is not a number"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("p.csv:6: value 'abc' is not a number"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(ParsePeakCsv("criterion,a\n", "q.csv"), std::invalid_argument);
 }

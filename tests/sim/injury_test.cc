@@ -43,7 +43,8 @@ TEST(CfcFilterTest, GainFollowsTheClosedFormAndJ211sCorridor) {
   const double dt = 1e-4;  // the models' output step
   for (double cfc : {60.0, 180.0, 600.0}) {
     for (double f : {0.1 * cfc, 0.5 * cfc, cfc, 1.667 * cfc}) {
-      EXPECT_NEAR(MeasuredGain(f, cfc, dt), CfcGain(f, cfc, dt), 2e-3) << "CFC" << cfc << " at " << f << " Hz";
+      EXPECT_NEAR(MeasuredGain(f, cfc, dt), CfcGain(f, cfc, dt), 2e-3)
+          << "CFC" << cfc << " at " << f << " Hz";
     }
     // J211/1: within +0.5/-1 dB up to the class frequency, -3 dB near 1.667 CFC.
     const double at_cfc = 20 * std::log10(CfcGain(cfc, cfc, dt));
@@ -52,7 +53,8 @@ TEST(CfcFilterTest, GainFollowsTheClosedFormAndJ211sCorridor) {
     EXPECT_NEAR(20 * std::log10(CfcGain(1.667 * cfc, cfc, dt)), -3.0, 0.3) << "CFC" << cfc;
   }
   // The ISO 6487 constant designs a slightly higher corner.
-  EXPECT_GT(CfcGain(1000.0, 1000.0, 1e-5, kCfcDesignConstantIso6487), CfcGain(1000.0, 1000.0, 1e-5));
+  EXPECT_GT(CfcGain(1000.0, 1000.0, 1e-5, kCfcDesignConstantIso6487),
+            CfcGain(1000.0, 1000.0, 1e-5));
 }
 
 // A slow half-sine (100 ms, 5 Hz content) passes a CFC180 filter unchanged to within the
@@ -95,11 +97,13 @@ TEST(CfcFilterTest, BadInputIsRejected) {
     FilterCfc(x, 1e-4, 180.0);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), "FilterCfc: sample 2 is nan; a filtered signal must be finite");
+    EXPECT_EQ(std::string(e.what()),
+              "FilterCfc: sample 2 is nan; a filtered signal must be finite");
   }
   x = {0, 1, 2, 3};
   EXPECT_THROW(FilterCfc(x, 0.0, 180.0), std::invalid_argument);
-  EXPECT_THROW(FilterCfc(x, 1e-3, 1000.0), std::invalid_argument);  // design frequency beyond Nyquist
+  EXPECT_THROW(FilterCfc(x, 1e-3, 1000.0),
+               std::invalid_argument);  // design frequency beyond Nyquist
   EXPECT_EQ(CfcClassOf("CFC600"), 600);
   EXPECT_EQ(CfcClassOf("NONE"), 0);
   EXPECT_EQ(CfcClassOf("CFC100"), -1);
@@ -158,7 +162,9 @@ TEST(HicTest, HalfSineAgainstTheClosedForm) {
   const std::vector<double> t = Grid(0.03, dt);
   std::vector<double> a;
   for (double ti : t) a.push_back(ti <= T ? A * std::sin(kPi * ti / T) : 0.0);
-  auto hic_of = [&](double h) { return 2 * h * std::pow(A * T * std::sin(kPi * h / T) / (kPi * h), 2.5); };
+  auto hic_of = [&](double h) {
+    return 2 * h * std::pow(A * T * std::sin(kPi * h / T) / (kPi * h), 2.5);
+  };
   // x cot x = 0.6 by bisection.
   double lo = 0.5, hi = 1.5;
   for (int k = 0; k < 100; ++k) {
@@ -184,9 +190,12 @@ TEST(HicTest, BadInputIsRejected) {
     EXPECT_EQ(std::string(e.what()),
               "CalcHic: time 0.001 s of sample 2 does not follow 0.001 s; the times must increase");
   }
-  EXPECT_THROW(CalcHic(std::vector<double>{0, 0.001}, std::vector<double>{0, NAN}, 0.015), std::invalid_argument);
-  EXPECT_THROW(CalcHic(std::vector<double>{0}, std::vector<double>{1}, 0.015), std::invalid_argument);
-  EXPECT_THROW(CalcHic(std::vector<double>{0, 1e-3}, std::vector<double>{1, 1}, 0.0), std::invalid_argument);
+  EXPECT_THROW(CalcHic(std::vector<double>{0, 0.001}, std::vector<double>{0, NAN}, 0.015),
+               std::invalid_argument);
+  EXPECT_THROW(CalcHic(std::vector<double>{0}, std::vector<double>{1}, 0.015),
+               std::invalid_argument);
+  EXPECT_THROW(CalcHic(std::vector<double>{0, 1e-3}, std::vector<double>{1, 1}, 0.0),
+               std::invalid_argument);
 }
 
 // Two 2 ms plateaus at 80 g on a 40 g base: no 3 ms stretch stays at 80 g (contiguous = 40 g),
@@ -218,10 +227,12 @@ TEST(ThreeMsTest, BadInputIsRejected) {
     CalcContiguous3ms(t, a);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_EQ(std::string(e.what()), "CalcContiguous3ms: the signal's 3 samples of 1e-04 s are shorter than 0.003 s");
+    EXPECT_EQ(std::string(e.what()),
+              "CalcContiguous3ms: the signal's 3 samples of 1e-04 s are shorter than 0.003 s");
   }
   const std::vector<double> uneven = {0, 1e-4, 3e-4, 4e-4};
-  EXPECT_THROW(CalcCumulative3ms(uneven, std::vector<double>{1, 2, 3, 4}, 2e-4), std::invalid_argument);
+  EXPECT_THROW(CalcCumulative3ms(uneven, std::vector<double>{1, 2, 3, 4}, 2e-4),
+               std::invalid_argument);
 }
 
 // VC of D(t) = D0 sin(w t): V = D0 w cos(w t), so VC(t) = s D0^2 w sin(2 w t) / (2 b),
@@ -237,7 +248,8 @@ TEST(ViscousCriterionTest, SineDeflectionAgainstTheClosedForm) {
   // Scale and constant enter linearly.
   EXPECT_NEAR(CalcViscousCriterion(t, D, 1.0, 0.14).value, D0 * D0 * w / (2 * 0.14), 1e-6);
   EXPECT_THROW(CalcViscousCriterion(t, D, 1.0, 0.0), std::invalid_argument);
-  EXPECT_THROW(CalcViscousCriterion(std::vector<double>{0, 1e-4, 2e-4, 3e-4}, std::vector<double>{0, 0, 0, 0}, 1, 1),
+  EXPECT_THROW(CalcViscousCriterion(std::vector<double>{0, 1e-4, 2e-4, 3e-4},
+                                    std::vector<double>{0, 0, 0, 0}, 1, 1),
                std::invalid_argument);
 }
 
@@ -249,9 +261,10 @@ TEST(NijTest, InterceptsGiveOneAndCasesCombine) {
   EXPECT_DOUBLE_EQ(c.force_positive, 6806.0);
   EXPECT_DOUBLE_EQ(c.extension, 135.0);
   const std::vector<double> t = {0, 1e-4, 2e-4, 3e-4, 4e-4, 5e-4};
-  const std::vector<double> fz = {c.force_positive, -c.force_negative, 0, 0, 0.5 * c.force_positive,
-                                  -0.25 * c.force_negative};
-  const std::vector<double> my = {0, 0, c.flexion, -c.extension, 0.5 * c.flexion, -0.75 * c.extension};
+  const std::vector<double> fz = {c.force_positive,       -c.force_negative,       0, 0,
+                                  0.5 * c.force_positive, -0.25 * c.force_negative};
+  const std::vector<double> my = {
+      0, 0, c.flexion, -c.extension, 0.5 * c.flexion, -0.75 * c.extension};
   const std::vector<double> fx(t.size(), 0.0);
   const NijResult n = CalcNij(t, fz, fx, my, c, 0.01778);
   EXPECT_DOUBLE_EQ(n.ntf.value, 1.0);  // pure tension (My = 0 counts as flexion) and 0.5 + 0.5
@@ -272,7 +285,8 @@ TEST(NijTest, InterceptsGiveOneAndCasesCombine) {
     FindNijIntercepts("hybrid3_7y");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("no intercepts for 'hybrid3_7y' (known: hybrid3_50m"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("no intercepts for 'hybrid3_7y' (known: hybrid3_50m"),
+              std::string::npos)
         << e.what();
   }
 }
@@ -304,7 +318,8 @@ TEST(TimeAtLevelTest, EmbeddedRegulationCurves) {
   const std::vector<double> t = Grid(0.1, dt);
   std::vector<double> f(t.size(), 0.0);
   for (size_t i = 100; i < 300; ++i) f[i] = 8000.0;
-  EXPECT_NEAR(CalcTimeAtLevel(t, f, FindLimitCurve("r94_femur_compression").points).value, 8000.0 / 7580.0, 1e-9);
+  EXPECT_NEAR(CalcTimeAtLevel(t, f, FindLimitCurve("r94_femur_compression").points).value,
+              8000.0 / 7580.0, 1e-9);
   for (const LimitCurve& c : LimitCurveTable()) {
     EXPECT_FALSE(c.source.empty()) << c.name;
     for (size_t k = 0; k < c.points.size(); ++k) {
@@ -338,7 +353,8 @@ TEST(NicTest, ConstantRelativeAcceleration) {
 TEST(TimeAtLevelTest, StepsAgainstALimitCurve) {
   const double dt = 1e-4;
   const std::vector<double> t = Grid(0.1, dt);
-  const std::vector<std::pair<double, double>> curve = {{0.0, 3000.0}, {0.010, 3000.0}, {0.030, 1000.0}};
+  const std::vector<std::pair<double, double>> curve = {
+      {0.0, 3000.0}, {0.010, 3000.0}, {0.030, 1000.0}};
   std::vector<double> f(t.size(), 0.0);
   for (size_t i = 100; i < 300; ++i) f[i] = 2000.0;  // 20 ms
   const CriterionResult r = CalcTimeAtLevel(t, f, curve);
@@ -361,8 +377,10 @@ TEST(FilterChannelsTest, ResultantOfFilteredComponents) {
   const std::vector<double> t = Grid(0.05, dt);
   std::vector<std::vector<double>> raw(5);
   for (double ti : t) {
-    const double x = std::sin(2 * kPi * 50 * ti) + 0.3 * std::sin(2 * kPi * 900 * ti), y = std::cos(2 * kPi * 30 * ti);
-    raw[0].push_back(x), raw[1].push_back(y), raw[2].push_back(0.0), raw[3].push_back(std::hypot(x, y));
+    const double x = std::sin(2 * kPi * 50 * ti) + 0.3 * std::sin(2 * kPi * 900 * ti),
+                 y = std::cos(2 * kPi * 30 * ti);
+    raw[0].push_back(x), raw[1].push_back(y), raw[2].push_back(0.0),
+        raw[3].push_back(std::hypot(x, y));
     raw[4].push_back(x);
   }
   std::vector<Channel> ch(5);
@@ -399,13 +417,16 @@ TEST(FilterChannelsTest, ResampleIsExactOnCommonTimes) {
 TEST(EvaluateInjuryTest, NeckCriteriaOnConstantLoads) {
   const std::vector<double> t = Grid(0.1, 1e-4);
   auto constant = [&](double v) { return std::vector<double>(t.size(), v); };
-  InjurySignal force{"F", "NONE", "N", t, {constant(200), constant(0), constant(1500), constant(0)}};
-  InjurySignal torque{"M", "NONE", "N*m", t, {constant(0), constant(-20), constant(0), constant(0)}};
+  InjurySignal force{
+      "F", "NONE", "N", t, {constant(200), constant(0), constant(1500), constant(0)}};
+  InjurySignal torque{
+      "M", "NONE", "N*m", t, {constant(0), constant(-20), constant(0), constant(0)}};
   Injury nkm{.name = "NEA_inj", .element = "INJURY.NKM", .kind = InjuryKind::kNkm};
   nkm.option = "NEA", nkm.table_key = "human_50m", nkm.condyle_offset = 0.01;
   const NeckIntercepts& k = FindNkmIntercepts("human_50m");
   // At the condyles My = -20 - 0.01 * 200 = -22 N*m: extension with anterior shear.
-  EXPECT_NEAR(EvaluateInjury(nkm, {force, torque}).peak.value, 200 / k.force_positive + 22 / k.extension, 1e-12);
+  EXPECT_NEAR(EvaluateInjury(nkm, {force, torque}).peak.value,
+              200 / k.force_positive + 22 / k.extension, 1e-12);
 
   Injury fnic{.name = "FNICTension_inj", .element = "INJURY.FNIC", .kind = InjuryKind::kFnic};
   fnic.option = "TENSION", fnic.table_key = "r94_neck_tension";
@@ -421,25 +442,29 @@ TEST(EvaluateInjuryTest, NeckCriteriaOnConstantLoads) {
   EXPECT_NEAR(EvaluateInjury(fnic, {force, torque}).peak.value, 22.0 / 57.0, 1e-12);
   EXPECT_EQ(FindLimitCurve("r94_neck_extension").unit, "N*m");
 
-  Injury cell{.name = "FZ", .element = "INJURY.LOAD_CELL", .kind = InjuryKind::kLoadCell, .component = 2};
+  Injury cell{
+      .name = "FZ", .element = "INJURY.LOAD_CELL", .kind = InjuryKind::kLoadCell, .component = 2};
   EXPECT_EQ(EvaluateInjury(cell, {force}).peak.value, 1500);
   EXPECT_EQ(EvaluateInjury(cell, {force}).peak.unit, "N");
 
   // NIC of a constant relative acceleration a: NIC(t) = 0.2 a + (a t)^2, largest at t_end.
-  InjurySignal t1{"T1", "NONE", "m/s^2", t, {constant(30)}}, head{"H", "NONE", "m/s^2", t, {constant(10)}};
+  InjurySignal t1{"T1", "NONE", "m/s^2", t, {constant(30)}},
+      head{"H", "NONE", "m/s^2", t, {constant(10)}};
   Injury nic{.name = "NIC", .element = "INJURY.NIC", .kind = InjuryKind::kNic};
   nic.time_end = 0.05;
   const InjuryOutcome n = EvaluateInjury(nic, {t1, head});
   EXPECT_NEAR(n.peak.value, 0.2 * 20 + (20 * 0.05) * (20 * 0.05), 1e-9);
   EXPECT_NEAR(n.peak.t1, 0.05, 1e-12);
   // A signal too short for its window names the criterion.
-  Injury con{.name = "Con3ms", .element = "INJURY.CONTIGUOUS_3MS", .kind = InjuryKind::kContiguous3ms};
+  Injury con{
+      .name = "Con3ms", .element = "INJURY.CONTIGUOUS_3MS", .kind = InjuryKind::kContiguous3ms};
   InjurySignal brief{"A", "NONE", "m/s^2", {0.0, 1e-3}, {{1.0, 1.0}}};
   try {
     EvaluateInjury(con, {brief});
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("INJURY.CONTIGUOUS_3MS Con3ms: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("INJURY.CONTIGUOUS_3MS Con3ms: "), std::string::npos)
+        << e.what();
   }
 }
 
@@ -447,12 +472,15 @@ TEST(EvaluateInjuryTest, NeckCriteriaOnConstantLoads) {
 // with a units row and tab delimiters; bad cells name the line.
 TEST(SignalTableTest, ReadsManikinAndPlainLayouts) {
   const SignalTable m = ParseSignalTable(
-      "# manikin time-history 1\nsignal,A,A\ncomponent,X,R\nunit,N,N\nfilter,NONE,NONE\n0,1,2\n0.5,3,4\n", "m.csv");
+      "# manikin time-history "
+      "1\nsignal,A,A\ncomponent,X,R\nunit,N,N\nfilter,NONE,NONE\n0,1,2\n0.5,3,4\n",
+      "m.csv");
   EXPECT_EQ(m.names, (std::vector<std::string>{"A:X", "A:R"}));
   EXPECT_EQ(m.Find("A:R"), 1u);
   EXPECT_EQ(m.Find("#1"), 0u);
   EXPECT_EQ(m.time, (std::vector<double>{0, 0.5}));
-  const SignalTable p = ParseSignalTable("# test rig export\nt\tFz\tMy\ns\tkN\tNm\n0\t1\t2\n1\t3\t4\n", "p.csv");
+  const SignalTable p =
+      ParseSignalTable("# test rig export\nt\tFz\tMy\ns\tkN\tNm\n0\t1\t2\n1\t3\t4\n", "p.csv");
   EXPECT_EQ(p.names, (std::vector<std::string>{"Fz", "My"}));
   EXPECT_EQ(p.units, (std::vector<std::string>{"kN", "Nm"}));
   EXPECT_EQ(p.columns[1], (std::vector<double>{2, 4}));
@@ -463,7 +491,8 @@ TEST(SignalTableTest, ReadsManikinAndPlainLayouts) {
     ParseSignalTable("t,a\n0,1\n1,nan\n", "r.csv");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("r.csv:3: column 'a': 'nan' is not a finite number"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("r.csv:3: column 'a': 'nan' is not a finite number"),
+              std::string::npos)
         << e.what();
   }
   EXPECT_THROW(ParseSignalTable("t,a\n0,1\n", "s.csv"), std::invalid_argument);  // one row
@@ -488,10 +517,13 @@ TEST(SignalTableTest, UnitsOfColumns) {
   EXPECT_EQ(t.units_line, 2);
   const size_t kTime = static_cast<size_t>(-1);
   EXPECT_DOUBLE_EQ(ColumnUnitFactor(t, kTime, Quantity::kTime, "--time-unit", ""), 1e-3);
-  EXPECT_DOUBLE_EQ(ColumnUnitFactor(t, kTime, Quantity::kTime, "--time-unit", "ms"), 1e-3);  // agrees
-  EXPECT_DOUBLE_EQ(ColumnUnitFactor(t, 0, Quantity::kAcceleration, "--acc-unit", ""), kStandardGravity);
+  EXPECT_DOUBLE_EQ(ColumnUnitFactor(t, kTime, Quantity::kTime, "--time-unit", "ms"),
+                   1e-3);  // agrees
+  EXPECT_DOUBLE_EQ(ColumnUnitFactor(t, 0, Quantity::kAcceleration, "--acc-unit", ""),
+                   kStandardGravity);
   // An empty cell of the units row: the option decides, else SI.
-  EXPECT_DOUBLE_EQ(ColumnUnitFactor(t, 1, Quantity::kAcceleration, "--acc-unit", "g"), kStandardGravity);
+  EXPECT_DOUBLE_EQ(ColumnUnitFactor(t, 1, Quantity::kAcceleration, "--acc-unit", "g"),
+                   kStandardGravity);
   EXPECT_DOUBLE_EQ(ColumnUnitFactor(t, 1, Quantity::kAcceleration, "--acc-unit", ""), 1.0);
   auto message = [](auto&& f) {
     try {
@@ -501,15 +533,20 @@ TEST(SignalTableTest, UnitsOfColumns) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(message([&] { ColumnUnitFactor(t, 0, Quantity::kAcceleration, "--acc-unit", "m/s^2"); }),
-            "u.csv:2: --acc-unit m/s^2 contradicts the units row, which gives column 'a' in 'g' (leave --acc-unit "
-            "out, or correct the file)");
+  EXPECT_EQ(
+      message([&] { ColumnUnitFactor(t, 0, Quantity::kAcceleration, "--acc-unit", "m/s^2"); }),
+      "u.csv:2: --acc-unit m/s^2 contradicts the units row, which gives column 'a' in 'g' (leave "
+      "--acc-unit "
+      "out, or correct the file)");
   EXPECT_EQ(message([&] { ColumnUnitFactor(t, 2, Quantity::kAcceleration, "--acc-unit", ""); }),
-            "u.csv:2: column 'c': unit 'deg' of the units row is not an acceleration unit it knows (m/s^2, g, mm/ms^2)");
-  EXPECT_EQ(message([&] { ColumnUnitFactor(t, 0, Quantity::kAcceleration, "--acc-unit", "furlong"); }),
-            "--acc-unit 'furlong' is not an acceleration unit (m/s^2, g, mm/ms^2)");
+            "u.csv:2: column 'c': unit 'deg' of the units row is not an acceleration unit it knows "
+            "(m/s^2, g, mm/ms^2)");
+  EXPECT_EQ(
+      message([&] { ColumnUnitFactor(t, 0, Quantity::kAcceleration, "--acc-unit", "furlong"); }),
+      "--acc-unit 'furlong' is not an acceleration unit (m/s^2, g, mm/ms^2)");
   EXPECT_EQ(message([] { ParseSignalTable("t;a\n0;1,5\n1;2\n", "c.csv"); }),
-            "c.csv:2: column 'a': '1,5' is not a finite number (a decimal comma? numbers are read with a decimal "
+            "c.csv:2: column 'a': '1,5' is not a finite number (a decimal comma? numbers are read "
+            "with a decimal "
             "point: 0.5, not 0,5)");
 }
 

@@ -20,7 +20,8 @@ Model CompoundPendulum(double mass, double len, double I_com) {
   Model m;
   m.joint_name.push_back("Hinge");
   const LinkIndex l = m.AddLink(kWorld, Primitive::kRevoluteX, {}, 0);
-  m.AddBody("Rod", l, {}, mass, Eigen::Vector3d(0, 0, -len), Eigen::Vector3d(I_com, I_com, 1e-4).asDiagonal());
+  m.AddBody("Rod", l, {}, mass, Eigen::Vector3d(0, 0, -len),
+            Eigen::Vector3d(I_com, I_com, 1e-4).asDiagonal());
   m.ResetInitialState();
   return m;
 }
@@ -30,7 +31,8 @@ TEST(IntegrateTest, PendulumSmallAnglePeriod) {
   const double mass = 1.0, len = 0.25, I_com = mass * 0.5 * 0.5 / 12, g = 9.80665;
   Model m = CompoundPendulum(mass, len, I_com);
   AddGravity(m, {0, 0, -g});
-  const double T_exact = 2 * std::numbers::pi * std::sqrt((I_com + mass * len * len) / (mass * g * len));
+  const double T_exact =
+      2 * std::numbers::pi * std::sqrt((I_com + mass * len * len) / (mass * g * len));
   for (const bool rk4 : {false, true}) {
     State s = MakeInitialState(m);
     s.q[0] = 0.01;  // small angle: the finite-amplitude correction is 6e-6
@@ -57,9 +59,11 @@ TEST(IntegrateTest, UndampedChainEnergyIsBounded) {
   LinkIndex parent = kWorld;
   for (int i = 0; i < 5; ++i) {
     m.joint_name.push_back("J" + std::to_string(i));
-    const LinkIndex l = m.AddLink(parent, Primitive::kSpherical,
-                                  SpatialTransform::FromPose(Eigen::Matrix3d::Identity(),
-                                                             Eigen::Vector3d(0, 0, i == 0 ? 0.0 : -0.3)), i);
+    const LinkIndex l =
+        m.AddLink(parent, Primitive::kSpherical,
+                  SpatialTransform::FromPose(Eigen::Matrix3d::Identity(),
+                                             Eigen::Vector3d(0, 0, i == 0 ? 0.0 : -0.3)),
+                  i);
     m.AddBody("B" + std::to_string(i), l, {}, 1.0, Eigen::Vector3d(0, 0, -0.15),
               Eigen::Vector3d(0.0075, 0.0075, 0.0005).asDiagonal());
     parent = l;

@@ -29,7 +29,9 @@ std::string TempDir(const std::string& name) {
   return dir;
 }
 
-void Write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+void Write(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
 
 // A chain settling in gravity on damped restraints. Its INITIAL.JOINT_POS elements come in
 // both layouts (an attribute per line, all on one line), one of them without R2 and one
@@ -51,7 +53,8 @@ const std::string kSettle = R"(<MADYMO>
    R2="-0.3"
 />
 <INITIAL.JOINT_POS JOINT="BC_jnt" R1="0.4"/>
-)" + testing::ChainElements("0.5", "40") + "</SYSTEM.MODEL>\n" + testing::GravityElements("9.81") + "</MADYMO>\n";
+)" + testing::ChainElements("0.5", "40") +
+                            "</SYSTEM.MODEL>\n" + testing::GravityElements("9.81") + "</MADYMO>\n";
 
 TEST(JntposImportTest, SettleImportAndStartFromTheSettledPosture) {
   const std::string dir = TempDir("roundtrip");
@@ -76,7 +79,8 @@ TEST(JntposImportTest, SettleImportAndStartFromTheSettledPosture) {
   // Everything else is kept: the comment, the DEFINE, the layout of the other elements.
   EXPECT_NE(r->text.find("<!-- settling run: keep this comment -->"), std::string::npos);
   EXPECT_NE(r->text.find("<DEFINE VAR_NAME=\"lean\" VALUE=\"0.3\"/>"), std::string::npos);
-  EXPECT_EQ(r->text.substr(r->text.find("<BODY.RIGID")), kSettle.substr(kSettle.find("<BODY.RIGID")));
+  EXPECT_EQ(r->text.substr(r->text.find("<BODY.RIGID")),
+            kSettle.substr(kSettle.find("<BODY.RIGID")));
   // The missing degrees of freedom were added in each element's layout.
   EXPECT_NE(r->text.find("\n   R3=\""), std::string::npos) << r->text;
   EXPECT_NE(r->text.find("<INITIAL.JOINT_POS JOINT=\"BC_jnt\" R1=\""), std::string::npos);
@@ -93,7 +97,8 @@ TEST(JntposImportTest, SettleImportAndStartFromTheSettledPosture) {
   for (size_t j = 0; j < start.size(); ++j) {
     ASSERT_EQ(start[j].path, last.joints[j].path);
     for (size_t k = 0; k < start[j].dofs.size(); ++k) {
-      EXPECT_NEAR(start[j].dofs[k].second, last.joints[j].dofs[k].second, 1e-12) << start[j].path << " " << start[j].dofs[k].first;
+      EXPECT_NEAR(start[j].dofs[k].second, last.joints[j].dofs[k].second, 1e-12)
+          << start[j].path << " " << start[j].dofs[k].first;
     }
   }
   // Importing the same frame again changes nothing.
@@ -110,7 +115,9 @@ TEST(JntposImportTest, MismatchesAreReported) {
   Write(user, kSettle);
   std::vector<JntposFrame> frames(1);
   frames[0].time = 0.5;
-  frames[0].joints = {{"/Chain/Root_jnt", "JOINT.FREE", {{"D1", 0}, {"D2", 0}, {"D3", 0}, {"R1", 0}, {"R2", 0}, {"R3", 0}}},
+  frames[0].joints = {{"/Chain/Root_jnt",
+                       "JOINT.FREE",
+                       {{"D1", 0}, {"D2", 0}, {"D3", 0}, {"R1", 0}, {"R2", 0}, {"R3", 0}}},
                       {"/Chain/AB_jnt", "JOINT.REVO", {{"R1", 0.1}}},
                       {"/Other/Knee_jnt", "JOINT.REVO", {{"R1", 0.2}}}};
   Diagnostics diag;
@@ -118,7 +125,8 @@ TEST(JntposImportTest, MismatchesAreReported) {
   ASSERT_TRUE(r) << Lines(diag);
   EXPECT_EQ(r->missing, (std::vector<std::string>{"/Chain/BC_jnt"}));
   ASSERT_EQ(r->dof_differs.size(), 1u);
-  EXPECT_NE(r->dof_differs[0].find("/Chain/AB_jnt is JOINT.SPHE in the deck, JOINT.REVO in the JNTPOS file"),
+  EXPECT_NE(r->dof_differs[0].find(
+                "/Chain/AB_jnt is JOINT.SPHE in the deck, JOINT.REVO in the JNTPOS file"),
             std::string::npos);
   EXPECT_EQ(r->not_positioned, (std::vector<std::string>{"/Other/Knee_jnt"}));
   EXPECT_FALSE(ImportJointPositions(user, {}, {}, diag));  // no frame
@@ -132,7 +140,9 @@ TEST(JntposImportTest, MismatchesAreReported) {
   Diagnostics d2;
   frames[0].joints[1] = {"/Chain/AB_jnt", "JOINT.SPHE", {{"R1", 0.1}, {"R2", 0.2}, {"R3", 0.3}}};
   EXPECT_FALSE(ImportJointPositions(user, frames, {}, d2));
-  EXPECT_NE(Lines(d2).find("chain.xml:15: error: cannot find attribute R2 on its line"), std::string::npos) << Lines(d2);
+  EXPECT_NE(Lines(d2).find("chain.xml:15: error: cannot find attribute R2 on its line"),
+            std::string::npos)
+      << Lines(d2);
 }
 
 }  // namespace

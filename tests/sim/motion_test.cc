@@ -33,7 +33,8 @@ std::string SledDeck(const std::string& motion) {
 <FUNCTION.XY NAME="motion_fun"><TABLE TYPE="XY_PAIR"><![CDATA[
 | XI YI |
 0 0
-10 )" + motion + R"(
+10 )" + motion +
+         R"(
 ]]></TABLE></FUNCTION.XY>
 </SYSTEM.MODEL>
 <FUNCTION.XY NAME="g"><TABLE TYPE="XY_PAIR"><![CDATA[
@@ -49,7 +50,8 @@ std::string SledDeck(const std::string& motion) {
 TEST(MotionTest, AcceleratingSledTiltsPendulumToAtanAOverG) {
   std::string deck = SledDeck("50");  // 5 m/s^2 as an acceleration table 0 .. 10 s
   deck.insert(deck.find("</SYSTEM.MODEL>"),
-              "<FUNCTION.XY NAME=\"acc_fun\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 5\n10 5\n]]></TABLE></FUNCTION.XY>\n"
+              "<FUNCTION.XY NAME=\"acc_fun\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 5\n10 "
+              "5\n]]></TABLE></FUNCTION.XY>\n"
               "<MOTION.JOINT_ACC NAME=\"Pulse\" JOINT=\"Sled_jnt\" D1_FUNC=\"acc_fun\"/>\n");
   const auto c = CompileText(deck);
   ASSERT_TRUE(c.model) << Lines(c.diag);
@@ -75,7 +77,8 @@ TEST(MotionTest, AcceleratingSledTiltsPendulumToAtanAOverG) {
 
 TEST(MotionTest, PrescribedPositionIsFollowedExactly) {
   std::string deck = SledDeck("20");  // 2 m/s
-  deck.insert(deck.find("</SYSTEM.MODEL>"), "<MOTION.JOINT_POS NAME=\"Drive\" JOINT=\"Sled_jnt\" D1_FUNC=\"motion_fun\"/>\n");
+  deck.insert(deck.find("</SYSTEM.MODEL>"),
+              "<MOTION.JOINT_POS NAME=\"Drive\" JOINT=\"Sled_jnt\" D1_FUNC=\"motion_fun\"/>\n");
   const auto c = CompileText(deck);
   ASSERT_TRUE(c.model) << Lines(c.diag);
   const Model& m = *c.model;
@@ -90,11 +93,13 @@ TEST(MotionTest, RotationsOfSphericalJointsCannotBePrescribed) {
   std::string deck = SledDeck("1");
   deck.insert(deck.find("</SYSTEM.MODEL>"),
               "<BODY.RIGID NAME=\"Ball_bod\" MASS=\"1\" INERTIA=\"0.1 0.1 0.1 0 0 0\"/>\n"
-              "<JOINT.SPHE NAME=\"Ball_jnt\"><CRDSYS_OBJECT_1.MB BODY=\"Sled_bod\"/><CRDSYS_OBJECT_2.MB BODY=\"Ball_bod\"/></JOINT.SPHE>\n"
+              "<JOINT.SPHE NAME=\"Ball_jnt\"><CRDSYS_OBJECT_1.MB "
+              "BODY=\"Sled_bod\"/><CRDSYS_OBJECT_2.MB BODY=\"Ball_bod\"/></JOINT.SPHE>\n"
               "<MOTION.JOINT_POS NAME=\"Turn\" JOINT=\"Ball_jnt\" R1_FUNC=\"motion_fun\"/>\n");
   const auto c = CompileText(deck);
   EXPECT_FALSE(c.model);
-  EXPECT_NE(Lines(c.diag).find("R1_FUNC: JOINT.SPHE 'Ball_jnt' has no scalar R1 to prescribe"), std::string::npos)
+  EXPECT_NE(Lines(c.diag).find("R1_FUNC: JOINT.SPHE 'Ball_jnt' has no scalar R1 to prescribe"),
+            std::string::npos)
       << Lines(c.diag);
 }
 
@@ -142,8 +147,10 @@ TEST(MotionTest, CorrectAxTakesThePulseFieldOutOfLinearAcceleration) {
   ASSERT_TRUE(h.ok()) << h.error();
   const TimeHistory& th = *h.value;
   ASSERT_EQ(th.time.size(), 11u);
-  const int rx = th.FindColumn("Raw_lac", "X"), ry = th.FindColumn("Raw_lac", "Y"), rz = th.FindColumn("Raw_lac", "Z");
-  const int cx = th.FindColumn("Cor_lac", "X"), cy = th.FindColumn("Cor_lac", "Y"), cz = th.FindColumn("Cor_lac", "Z");
+  const int rx = th.FindColumn("Raw_lac", "X"), ry = th.FindColumn("Raw_lac", "Y"),
+            rz = th.FindColumn("Raw_lac", "Z");
+  const int cx = th.FindColumn("Cor_lac", "X"), cy = th.FindColumn("Cor_lac", "Y"),
+            cz = th.FindColumn("Cor_lac", "Z");
   ASSERT_TRUE(rx >= 0 && ry >= 0 && rz >= 0 && cx >= 0 && cy >= 0 && cz >= 0);
   for (size_t i = 0; i < th.time.size(); ++i) {
     // The point is off the mass centre of a spinning body: its own centripetal part stays.
@@ -155,7 +162,8 @@ TEST(MotionTest, CorrectAxTakesThePulseFieldOutOfLinearAcceleration) {
     EXPECT_NEAR(raw.z() - cor.z(), 0, 1e-12) << t;
   }
   // The mass centre moves with the field: corrected, only gravity is left.
-  const int gx = th.FindColumn("CG_lac", "X"), gy = th.FindColumn("CG_lac", "Y"), gz = th.FindColumn("CG_lac", "Z");
+  const int gx = th.FindColumn("CG_lac", "X"), gy = th.FindColumn("CG_lac", "Y"),
+            gz = th.FindColumn("CG_lac", "Z");
   ASSERT_TRUE(gx >= 0 && gy >= 0 && gz >= 0);
   for (size_t i = 0; i < th.time.size(); ++i) {
     EXPECT_NEAR(th.values[gx][i], 0, 1e-9);

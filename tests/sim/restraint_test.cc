@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <map>
+#include <numbers>
 #include <random>
 #include <sstream>
 
@@ -223,7 +223,8 @@ TEST(RestraintTest, LoadMapsArePowerConsistent) {
         // Components here read and load the same coordinate.
         expected -= d.loads.restraint[0][k].load.total * d.loads.restraint[0][k].rate;
       }
-      EXPECT_NEAR(Q.dot(s.v), expected, 1e-9 * (1 + std::abs(expected))) << rs.name << " trial " << trial;
+      EXPECT_NEAR(Q.dot(s.v), expected, 1e-9 * (1 + std::abs(expected)))
+          << rs.name << " trial " << trial;
     }
   }
 }
@@ -235,7 +236,8 @@ TEST(RestraintTest, CardanLoadMapInvertsTheRateMatrix) {
   std::uniform_real_distribution<double> u(-1.5, 1.5);
   for (int k = 0; k < 200; ++k) {
     const Eigen::Vector3d phi(2 * u(rng), u(rng), 2 * u(rng));
-    const Eigen::Matrix3d R = ElementaryRotation(0, phi[0]) * ElementaryRotation(1, phi[1]) * ElementaryRotation(2, phi[2]);
+    const Eigen::Matrix3d R = ElementaryRotation(0, phi[0]) * ElementaryRotation(1, phi[1]) *
+                              ElementaryRotation(2, phi[2]);
     Eigen::Matrix3d A, B;
     Eigen::Vector3d phi_R;
     EXPECT_FALSE(CardanLoadMap(phi, 1e-9, A));
@@ -254,7 +256,8 @@ TEST(RestraintTest, CardanLoadMapInvertsTheRateMatrix) {
 // type, the rates agree with a finite difference of the values and the accelerations with
 // one of the rates.
 TEST(RestraintTest, JointDofsRoundTrip) {
-  const char* types[] = {"FREE", "SPHE", "REVO", "UNIV", "TRAN", "CYLI", "FREE_ROT_DISP", "UNIV_TRAN"};
+  const char* types[] = {"FREE", "SPHE", "REVO",          "UNIV",
+                         "TRAN", "CYLI", "FREE_ROT_DISP", "UNIV_TRAN"};
   const std::map<std::string, double> given = {{"D1", 0.1}, {"D2", -0.2}, {"D3", 0.3},
                                                {"R1", 0.4}, {"R2", -0.5}, {"R3", 0.6}};
   const std::map<std::string, std::string> rate_of = {{"D1", "V1"}, {"D2", "V2"}, {"D3", "V3"},
@@ -270,9 +273,12 @@ TEST(RestraintTest, JointDofsRoundTrip) {
     }
     const auto c = CompileText(Header() + R"(<SYSTEM.MODEL NAME="S">
 <BODY.RIGID NAME="A" MASS="1" INERTIA="0.1 0.1 0.1 0 0 0"/>
-<JOINT.)" + type + R"( NAME="J"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="A"/></JOINT.)" + type + R"(>
-<INITIAL.JOINT_POS JOINT="J")" + pos + R"(/>
-<INITIAL.JOINT_VEL JOINT="J")" + vel + R"(/>
+<JOINT.)" + type + R"( NAME="J"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="A"/></JOINT.)" +
+                               type + R"(>
+<INITIAL.JOINT_POS JOINT="J")" +
+                               pos + R"(/>
+<INITIAL.JOINT_VEL JOINT="J")" +
+                               vel + R"(/>
 </SYSTEM.MODEL>
 </MADYMO>
 )");
@@ -283,7 +289,8 @@ TEST(RestraintTest, JointDofsRoundTrip) {
     std::vector<double> x, xd;
     CalcJointDofs(m, s.q, s.v, 0, x, &xd);
     ASSERT_EQ(x.size(), names.size());
-    for (size_t k = 0; k < names.size(); ++k) EXPECT_NEAR(x[k], given.at(names[k]), 1e-14) << type << " " << names[k];
+    for (size_t k = 0; k < names.size(); ++k)
+      EXPECT_NEAR(x[k], given.at(names[k]), 1e-14) << type << " " << names[k];
     // Rates against a central difference of the values along the motion.
     const double h = 1e-6;
     State a = s, b = s;
@@ -369,7 +376,8 @@ TEST(RestraintTest, LockedJointReleasesAtSensorLevel) {
   EXPECT_EQ(sum.released[0].second, 0);
   EXPECT_NEAR(sum.released[0].first, 0.3, 1.5e-4);
   EXPECT_NE(log.str().find("s: joint /S/Fract_jnt released\n"), std::string::npos) << log.str();
-  EXPECT_NE(log.str().find("released joints: 1 Fract_jnt@0.3"), std::string::npos) << log.str();  // 0.3 or 0.3001
+  EXPECT_NE(log.str().find("released joints: 1 Fract_jnt@0.3"), std::string::npos)
+      << log.str();  // 0.3 or 0.3001
 }
 
 // COMP="XY", the transverse resultant: a beam held still by a locked spherical joint in a
@@ -470,7 +478,7 @@ TEST(RestraintTest, StateJointScalesTheStiffnessAcrossTheReleasedJoint) {
   EXPECT_EQ(s.restraint_scale_rotational[0], 0.25);
   EXPECT_EQ(s.restraint_scale_rotational[1], 1.0);
   // Both beams have swung down about y by now; the loads follow the scales.
-  const ComponentResult& fract = d.loads.restraint[0][1], &other = d.loads.restraint[1][1];
+  const ComponentResult &fract = d.loads.restraint[0][1], &other = d.loads.restraint[1][1];
   ASSERT_GT(std::abs(fract.deflection), 0.05);
   ASSERT_GT(std::abs(other.deflection), 0.05);
   EXPECT_NEAR(fract.load.elastic, 0.25 * 100 * fract.deflection, 1e-9);
@@ -516,7 +524,8 @@ TEST(RestraintTest, MalformedLogicIsAnError) {
 )");
   // The checker catches it first; the compiler would refuse it too (CompileLogic).
   EXPECT_FALSE(c.model);
-  EXPECT_NE(Lines(c.diag).find("deck.xml:7: error: LOGIC_EXPRESSION: the expression ends with an operator"),
+  EXPECT_NE(Lines(c.diag).find(
+                "deck.xml:7: error: LOGIC_EXPRESSION: the expression ends with an operator"),
             std::string::npos)
       << Lines(c.diag);
 }
@@ -536,16 +545,20 @@ TEST(StabilityTest, WarnsAboutStiffElements) {
 <JOINT.TRAN NAME="Slide"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="M"/></JOINT.TRAN>
 <CHARACTERISTIC.LOAD NAME="Spring" LOAD_FUNC="k_fun"/>
 <RESTRAINT.JOINT NAME="Stiff_res" JOINT="Slide" Q1_CHAR="Spring"/>
-)" + Linear("k_fun", k) + "</SYSTEM.MODEL>\n</MADYMO>\n";
+)" + Linear("k_fun", k) +
+           "</SYSTEM.MODEL>\n</MADYMO>\n";
   };
   {
     auto c = CompileText(deck(1e8));
     ASSERT_TRUE(c.model) << Lines(c.diag);
     Diagnostics d;
     CheckStability(*c.model, d);
-    EXPECT_EQ(Lines(d), "deck.xml:7: warning: restraint 'Stiff_res' component 1: stiffness 1e+08 is beyond the "
-                        "stability limit 4e+06 of the time step 0.001 s for its effective mass 1 (SI units); the run "
-                        "may become unstable\n");
+    EXPECT_EQ(
+        Lines(d),
+        "deck.xml:7: warning: restraint 'Stiff_res' component 1: stiffness 1e+08 is beyond the "
+        "stability limit 4e+06 of the time step 0.001 s for its effective mass 1 (SI units); the "
+        "run "
+        "may become unstable\n");
   }
   {
     auto c = CompileText(deck(1e3));

@@ -39,7 +39,8 @@ const std::string kChain = R"(<MADYMO>
                    JOINT_CONSTRAINT_OUTPUT_LIST="ALL" FILENAME="chain"/>
 </CONTROL_OUTPUT>
 <SYSTEM.MODEL NAME="Chain">
-)" + testing::ChainElements("0.05", "20") + R"(<INITIAL.JOINT_POS JOINT="Root_jnt" R1="0.3" R2="0.2"/>
+)" + testing::ChainElements("0.05", "20") +
+                           R"(<INITIAL.JOINT_POS JOINT="Root_jnt" R1="0.3" R2="0.2"/>
 <INITIAL.JOINT_POS JOINT="AB_jnt" R1="0.5" R2="-0.3" R3="0.2"/>
 <INITIAL.JOINT_POS JOINT="BC_jnt" R1="0.4" R2="0.6"/>
 <INITIAL.JOINT_VEL JOINT="AB_jnt" V4="2" V6="-1"/>
@@ -61,7 +62,8 @@ std::vector<SpatialTransform> BodyPoses(const Model& m, const State& s) {
   Kinematics kin;
   ForwardKinematics(m, s, kin);
   std::vector<SpatialTransform> X;
-  for (BodyIndex b = 0; b < m.nbody(); ++b) X.push_back(m.body_X_link[b] * kin.X_link_world[m.body_link[b]]);
+  for (BodyIndex b = 0; b < m.nbody(); ++b)
+    X.push_back(m.body_X_link[b] * kin.X_link_world[m.body_link[b]]);
   return X;
 }
 
@@ -114,7 +116,8 @@ TEST(RunTest, WritesOutputAndJntposRoundTrips) {
     initial += "/>\n";
   }
   // Replace the deck's initial positions with the imported ones.
-  for (size_t at; (at = deck.find("<INITIAL.JOINT_POS")) != std::string::npos;) deck.erase(at, deck.find("/>", at) + 3 - at);
+  for (size_t at; (at = deck.find("<INITIAL.JOINT_POS")) != std::string::npos;)
+    deck.erase(at, deck.find("/>", at) + 3 - at);
   deck.insert(deck.find("<OUTPUT_BODY"), initial);
   const auto again = CompileText(deck, "chain.xml");
   ASSERT_TRUE(again.model) << Lines(again.diag);
@@ -163,7 +166,8 @@ TEST(RunTest, BlowUpStopsWithOutputWritten) {
   EXPECT_FALSE(sum.completed);
   EXPECT_NE(sum.stop_reason.find(" at t = "), std::string::npos) << sum.stop_reason;
   // It names the element, where it is written, and the bodies it acts between.
-  EXPECT_NE(sum.stop_reason.find("'Stiff_res' (stiff.xml:9) between the reference space and 'M'"), std::string::npos)
+  EXPECT_NE(sum.stop_reason.find("'Stiff_res' (stiff.xml:9) between the reference space and 'M'"),
+            std::string::npos)
       << sum.stop_reason;
   EXPECT_NE(log.str().find("stopped: "), std::string::npos);
   const auto h = ReadTimeHistory(opt.run_dir + "/stiff.jps.csv");
@@ -211,7 +215,8 @@ TEST(RunTest, GimbalLockIsReportedOnce) {
 
 // The rows of a <run>.contact_init.csv after its two comment lines and its header, each
 // split at the commas (the paths hold none).
-std::vector<std::vector<std::string>> ReadContactInit(const std::string& file, std::string* header) {
+std::vector<std::vector<std::string>> ReadContactInit(const std::string& file,
+                                                      std::string* header) {
   std::ifstream in(file);
   std::string line;
   std::vector<std::vector<std::string>> rows;
@@ -288,7 +293,9 @@ TEST(RunTest, InitialContactReportGivesEveryPairsDistance) {
 
   std::string header;
   const auto rows = ReadContactInit(opt.run_dir + "/balls.contact_init.csv", &header);
-  EXPECT_EQ(header, "contact,master,master_body,slave,slave_body,state,distance,thinner,thickness,fraction");
+  EXPECT_EQ(
+      header,
+      "contact,master,master_body,slave,slave_body,state,distance,thinner,thickness,fraction");
   ASSERT_EQ(rows.size(), 4u);
   struct Expected {
     std::string contact, master, master_body, slave, slave_body, state;
@@ -300,7 +307,8 @@ TEST(RunTest, InitialContactReportGivesEveryPairsDistance) {
   const Expected expected[] = {
       {"/Floor", "/S/A_ell", "/S/A", "/Ground/Floor_pln", "REF_SPACE", "apart", 0.1 - r, 0.0},
       {"/Floor", "/S/B_ell", "/S/B", "/Ground/Floor_pln", "REF_SPACE", "apart", 0.35 - r, 0.0},
-      {"/Floor", "/S/C_ell", "/S/C", "/Ground/Floor_pln", "REF_SPACE", "touching", 0.08 - r, (r - 0.08) / r},
+      {"/Floor", "/S/C_ell", "/S/C", "/Ground/Floor_pln", "REF_SPACE", "touching", 0.08 - r,
+       (r - 0.08) / r},
       {"/Balls", "/S/A_ell", "/S/A", "/S/B_ell", "/S/B", "far", std::hypot(1.0, 0.25) - 2 * r, 0.0},
   };
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -313,19 +321,24 @@ TEST(RunTest, InitialContactReportGivesEveryPairsDistance) {
     EXPECT_EQ(rows[i][4], e.slave_body) << i;
     EXPECT_EQ(rows[i][5], e.state) << i;
     EXPECT_NEAR(std::stod(rows[i][6]), e.distance, 1e-12) << i;
-    EXPECT_EQ(rows[i][7], e.master) << i;  // the ball is the thinner surface: a plane has no thickness
+    EXPECT_EQ(rows[i][7], e.master)
+        << i;  // the ball is the thinner surface: a plane has no thickness
     EXPECT_EQ(std::stod(rows[i][8]), r) << i;
     EXPECT_NEAR(std::stod(rows[i][9]), e.fraction, 1e-12) << i;
   }
   // The log lists the pairs at or below contact: the resting ball and the sunk one.
   const std::string text = log.str();
-  EXPECT_NE(text.find("initial contacts: 4 pairs, 2 at or below contact, 0 deeper than 50 % of the thinner surface"),
+  EXPECT_NE(text.find("initial contacts: 4 pairs, 2 at or below contact, 0 deeper than 50 % of the "
+                      "thinner surface"),
             std::string::npos)
       << text;
-  EXPECT_NE(text.find("  /S/A_ell - /Ground/Floor_pln (Floor): apart, distance 0 m, 0.0 % of A_ell (0.1 m)\n"),
-            std::string::npos)
+  EXPECT_NE(
+      text.find(
+          "  /S/A_ell - /Ground/Floor_pln (Floor): apart, distance 0 m, 0.0 % of A_ell (0.1 m)\n"),
+      std::string::npos)
       << text;
-  EXPECT_NE(text.find("  /S/C_ell - /Ground/Floor_pln (Floor): touching, distance -0.02 m, 20.0 % of C_ell (0.1 m)\n"),
+  EXPECT_NE(text.find("  /S/C_ell - /Ground/Floor_pln (Floor): touching, distance -0.02 m, 20.0 % "
+                      "of C_ell (0.1 m)\n"),
             std::string::npos)
       << text;
   EXPECT_EQ(std::count(sum.files.begin(), sum.files.end(), "balls.contact_init.csv"), 1);
@@ -336,14 +349,17 @@ TEST(RunTest, InitialContactReportGivesEveryPairsDistance) {
 std::string BallOverFloor(const std::string& p2, const std::string& p3, const std::string& height,
                           const std::string& end, const std::string& damping = "0") {
   return R"(<MADYMO>
-<CONTROL_ANALYSIS.TIME TIME_END=")" + end + R"(" TIME_STEP="1e-4"/>
+<CONTROL_ANALYSIS.TIME TIME_END=")" +
+         end + R"(" TIME_STEP="1e-4"/>
 <SYSTEM.REF_SPACE NAME="Ground">
-<SURFACE.PLANE NAME="Floor_pln" POINT_1="-1 -1 0" POINT_2=")" + p2 + R"(" POINT_3=")" + p3 + R"("/>
+<SURFACE.PLANE NAME="Floor_pln" POINT_1="-1 -1 0" POINT_2=")" +
+         p2 + R"(" POINT_3=")" + p3 + R"("/>
 </SYSTEM.REF_SPACE>
 <SYSTEM.MODEL NAME="S">
 <BODY.RIGID NAME="Ball" MASS="2" INERTIA="0.01 0.01 0.01 0 0 0"/>
 <JOINT.FREE NAME="Ball_jnt"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="Ball"/></JOINT.FREE>
-<INITIAL.JOINT_POS JOINT="Ball_jnt" D3=")" + height + R"("/>
+<INITIAL.JOINT_POS JOINT="Ball_jnt" D3=")" +
+         height + R"("/>
 <SURFACE.ELLIPSOID NAME="Ball_ell" SEMI_AXIS="0.1 0.1 0.1" CHAR="Soft"><CRDSYS_OBJECT_1.MB BODY="Ball"/></SURFACE.ELLIPSOID>
 <CHARACTERISTIC.CONTACT NAME="Soft" LOAD_FUNC="k_fun"/>
 <FUNCTION.XY NAME="k_fun"><TABLE TYPE="XY_PAIR"><![CDATA[
@@ -381,28 +397,37 @@ TEST(RunTest, ReversedPlaneIsWarnedAtTheStartAndByTheEnergyCheck) {
 
   ASSERT_EQ(sum.warnings.size(), 2u) << log.str();
   EXPECT_EQ(FormatDiagnostic(sum.warnings[0]),
-            "reversed.xml:18: warning: contact 'Ball_Floor': master 'Ball_ell' (body 'Ball', reversed.xml:10) and slave "
-            "'Floor_pln' (the reference space, reversed.xml:4) start 150 mm deep in each other, 150 % of the thinner "
-            "surface 'Ball_ell' (100 mm; warned above 50 %); the centre of 'Ball_ell' is behind plane 'Floor_pln', "
-            "which pushes only towards its normal and will push it out the far side: is the plane's normal reversed? "
+            "reversed.xml:18: warning: contact 'Ball_Floor': master 'Ball_ell' (body 'Ball', "
+            "reversed.xml:10) and slave "
+            "'Floor_pln' (the reference space, reversed.xml:4) start 150 mm deep in each other, "
+            "150 % of the thinner "
+            "surface 'Ball_ell' (100 mm; warned above 50 %); the centre of 'Ball_ell' is behind "
+            "plane 'Floor_pln', "
+            "which pushes only towards its normal and will push it out the far side: is the "
+            "plane's normal reversed? "
             "swap POINT_2 and POINT_3");
   // The energy warning: once, at the contact, after the centre has crossed the plane at
   // t = sqrt(2 h / g) = 0.101 s.
   const std::string energy = FormatDiagnostic(sum.warnings[1]);
   EXPECT_EQ(energy.rfind("reversed.xml:18: warning: at t = ", 0), 0u) << energy;
-  EXPECT_NE(energy.find("the energy balance is off by more than 1 % of the work done"), std::string::npos) << energy;
-  EXPECT_NE(energy.find("the element with the largest power is the contact 'Ball_Floor' (reversed.xml:18), 'Ball_ell' "
+  EXPECT_NE(energy.find("the energy balance is off by more than 1 % of the work done"),
+            std::string::npos)
+      << energy;
+  EXPECT_NE(energy.find("the element with the largest power is the contact 'Ball_Floor' "
+                        "(reversed.xml:18), 'Ball_ell' "
                         "of body 'Ball' against 'Floor_pln' of the reference space"),
             std::string::npos)
       << energy;
-  const double t = std::stod(energy.substr(std::string("reversed.xml:18: warning: at t = ").size()));
+  const double t =
+      std::stod(energy.substr(std::string("reversed.xml:18: warning: at t = ").size()));
   EXPECT_GT(t, std::sqrt(2 * 0.05 / 9.81));
   EXPECT_LT(t, std::sqrt(2 * 0.05 / 9.81) + 0.01);
   EXPECT_GT(sum.energy_warnings, 1);
   const std::string text = log.str();
   EXPECT_EQ(Count(text, "the energy balance is off"), 1) << text;
   EXPECT_EQ(Count(text, "is the plane's normal reversed?"), 1) << text;
-  EXPECT_NE(text.find("energy check: off by more than 1 % of the work done at "), std::string::npos) << text;
+  EXPECT_NE(text.find("energy check: off by more than 1 % of the work done at "), std::string::npos)
+      << text;
 }
 
 // Runs that keep their books: no warning. A ball dropped onto a damped floor, a ball that

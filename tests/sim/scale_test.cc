@@ -27,8 +27,9 @@ namespace fs = std::filesystem;
 class ScaleTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("manikin_scale_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("manikin_scale_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -46,7 +47,8 @@ class ScaleTest : public ::testing::Test {
     o << "<MANIKIN_PARAMETER_MODEL VERSION=\"1\" USER_FILE=\"t_usr.xml\" SEX=\"M\">\n";
     for (const DimensionDef& d : Dimensions()) {
       const double v = d.key == "weight" ? 10 : d.key == "stature" ? 2 : 1;
-      o << "<DIMENSION KEY=\"" << d.key << "\" VALUE=\"" << v << "\" UNIT=\"" << DimensionUnit(d) << "\"/>\n";
+      o << "<DIMENSION KEY=\"" << d.key << "\" VALUE=\"" << v << "\" UNIT=\"" << DimensionUnit(d)
+        << "\"/>\n";
     }
     for (std::string_view p : PartNames()) {
       const std::string bodies = p == "Pelvis" ? "A" : p == "UpperLeg" ? "B" : "";
@@ -90,7 +92,8 @@ class ScaleTest : public ::testing::Test {
 <SWITCH.SENSOR NAME="F_swi" SENSOR="F_snsr" LEVEL="#FLevel" TIME_DELAY="0.001"/>
 <SWITCH.SENSOR NAME="T_swi" SENSOR="T_snsr" LEVEL="40"/>
 )" + extra + "</MADYMO_INCLUDE>\n");
-    Write("t_usr.xml", R"(<MADYMO><CONTROL_ANALYSIS.TIME TIME_START="0" TIME_END="0.01" TIME_STEP="1e-5"/>
+    Write("t_usr.xml",
+          R"(<MADYMO><CONTROL_ANALYSIS.TIME TIME_START="0" TIME_END="0.01" TIME_STEP="1e-5"/>
 <SYSTEM.MODEL NAME="M">
 <DEFINE VAR_NAME="FLevel" VALUE="500"/>
 )" + defines + R"(<INCLUDE FILE="t_inc.xml"/>
@@ -104,13 +107,16 @@ class ScaleTest : public ::testing::Test {
     std::ostringstream o;
     o << "part,depth,breadth,length,mass\n";
     for (std::string_view p : PartNames()) {
-      if (p == "UpperLeg" && !upper_leg.empty()) o << upper_leg << "\n";
-      else o << p << "," << g << "," << g << "," << g << "," << mass << "\n";
+      if (p == "UpperLeg" && !upper_leg.empty())
+        o << upper_leg << "\n";
+      else
+        o << p << "," << g << "," << g << "," << g << "," << mass << "\n";
     }
     return Write("f.csv", o.str());
   }
 
-  std::optional<ScaleResult> ScaleWith(const std::string& par_path, const std::string& factors, Diagnostics& diag) {
+  std::optional<ScaleResult> ScaleWith(const std::string& par_path, const std::string& factors,
+                                       Diagnostics& diag) {
     const auto par = ReadParModel(par_path, diag);
     if (!par) return std::nullopt;
     auto target = ReadFactorFile(factors, diag);
@@ -178,15 +184,22 @@ TEST_F(ScaleTest, UniformFactorsFollowTheClosedForms) {
   EXPECT_NEAR(std::stod(std::string(lc->Value("DAMP_COEF"))), 5 * l * l, 1e-9);
   EXPECT_NEAR(std::stod(std::string(lc->Value("HYS_SLOPE"))), 20000 * l, 1e-6);
   EXPECT_NEAR(std::stod(std::string(lc->Value("ELAS_LIMIT"))), 0.002 * l, 1e-12);
-  EXPECT_NEAR(std::stod(std::string(Find(inc, "CHARACTERISTIC.LOAD", "Rot_char")->Value("DAMP_COEF"))), 0.5 * std::pow(l, 4), 1e-9);
-  EXPECT_NEAR(std::stod(std::string(Find(inc, "RESTRAINT.JOINT", "AB_res")->Value("Q1_FRIC_LOAD"))), 3 * l * l, 1e-9);
-  EXPECT_NEAR(std::stod(std::string(Find(inc, "RESTRAINT.CARDAN", "AB_card")->Value("R1_FRIC_TORQUE"))), 0.7 * l * l * l, 1e-9);
+  EXPECT_NEAR(
+      std::stod(std::string(Find(inc, "CHARACTERISTIC.LOAD", "Rot_char")->Value("DAMP_COEF"))),
+      0.5 * std::pow(l, 4), 1e-9);
+  EXPECT_NEAR(std::stod(std::string(Find(inc, "RESTRAINT.JOINT", "AB_res")->Value("Q1_FRIC_LOAD"))),
+              3 * l * l, 1e-9);
+  EXPECT_NEAR(
+      std::stod(std::string(Find(inc, "RESTRAINT.CARDAN", "AB_card")->Value("R1_FRIC_TORQUE"))),
+      0.7 * l * l * l, 1e-9);
   // Levels: force and torque of the joint's part, the DEFINE scaled once, delays by tau.
-  EXPECT_NEAR(std::stod(std::string(Find(inc, "SWITCH.SENSOR", "T_swi")->Value("LEVEL"))), 40 * l * l * l, 1e-9);
+  EXPECT_NEAR(std::stod(std::string(Find(inc, "SWITCH.SENSOR", "T_swi")->Value("LEVEL"))),
+              40 * l * l * l, 1e-9);
   EXPECT_EQ(Find(inc, "SWITCH.SENSOR", "F_swi")->Value("LEVEL"), "#FLevel");
   ASSERT_EQ(r->defines.size(), 1u);
   EXPECT_NEAR(r->defines[0].written, 500 * l * l, 1e-9);
-  EXPECT_NEAR(std::stod(std::string(Find(inc, "SWITCH.SENSOR", "F_swi")->Value("TIME_DELAY"))), 0.001 * l, 1e-12);
+  EXPECT_NEAR(std::stod(std::string(Find(inc, "SWITCH.SENSOR", "F_swi")->Value("TIME_DELAY"))),
+              0.001 * l, 1e-12);
   // Joint positions: the translation of AB (B's part) scaled, the free root's D3 too (no GROUND).
   bool seen = false;
   for (const Node& c : usr.FirstElement()->children) {
@@ -219,9 +232,11 @@ TEST_F(ScaleTest, AModulusRatioScalesForcesAndTime) {
   const Node& inc = r->deck.documents[1].node;
   EXPECT_NEAR(TableOf(*Find(inc, "FUNCTION.XY", "lin_fun"))[3], 100 * e * l * l, 1e-9);
   EXPECT_NEAR(TableOf(*Find(inc, "FUNCTION.XY", "lin_fun"))[2], 0.01 * l, 1e-12);
-  EXPECT_NEAR(std::stod(std::string(Find(inc, "CHARACTERISTIC.LOAD", "Lin_char")->Value("DAMP_COEF"))),
-              5 * std::sqrt(e) * l * l, 1e-8);
-  EXPECT_NEAR(std::stod(std::string(Find(inc, "SWITCH.SENSOR", "F_swi")->Value("TIME_DELAY"))), 0.001 * l / std::sqrt(e), 1e-11);
+  EXPECT_NEAR(
+      std::stod(std::string(Find(inc, "CHARACTERISTIC.LOAD", "Lin_char")->Value("DAMP_COEF"))),
+      5 * std::sqrt(e) * l * l, 1e-8);
+  EXPECT_NEAR(std::stod(std::string(Find(inc, "SWITCH.SENSOR", "F_swi")->Value("TIME_DELAY"))),
+              0.001 * l / std::sqrt(e), 1e-11);
   EXPECT_NEAR(r->defines[0].written, 500 * e * l * l, 1e-9);
 }
 
@@ -233,7 +248,8 @@ TEST_F(ScaleTest, InertiaIsTheExactAffineTransform) {
   const double m = 3.0;
   std::vector<Eigen::Vector3d> pts(400);
   for (auto& p : pts) p = Eigen::Vector3d(0.3 * u(rng), 0.1 * u(rng) + 0.05 * u(rng), 0.2 * u(rng));
-  const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d rot =
+      Eigen::AngleAxisd(0.6, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   for (auto& p : pts) p = rot * p;
   auto inertia = [&](const std::vector<Eigen::Vector3d>& q, double mass) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -249,7 +265,8 @@ TEST_F(ScaleTest, InertiaIsTheExactAffineTransform) {
   auto six = [](const Eigen::Matrix3d& I) {
     std::ostringstream o;
     o.precision(17);
-    o << I(0, 0) << " " << I(1, 1) << " " << I(2, 2) << " " << I(0, 1) << " " << I(1, 2) << " " << I(0, 2);
+    o << I(0, 0) << " " << I(1, 1) << " " << I(2, 2) << " " << I(0, 1) << " " << I(1, 2) << " "
+      << I(0, 2);
     return o.str();
   };
   WriteDeck("", "");
@@ -263,8 +280,10 @@ TEST_F(ScaleTest, InertiaIsTheExactAffineTransform) {
   const Eigen::Vector3d s(1.2, 0.7, 1.5);
   const double mu = 0.9;
   Diagnostics diag;
-  auto r = ScaleWith(Par(), Factors(1, 1, "UpperLeg," + std::to_string(s[0]) + "," + std::to_string(s[1]) + "," +
-                                             std::to_string(s[2]) + "," + std::to_string(mu)),
+  auto r = ScaleWith(Par(),
+                     Factors(1, 1,
+                             "UpperLeg," + std::to_string(s[0]) + "," + std::to_string(s[1]) + "," +
+                                 std::to_string(s[2]) + "," + std::to_string(mu)),
                      diag);
   ASSERT_TRUE(r) << sim::testing::Lines(diag);
   std::vector<Eigen::Vector3d> scaled = pts;
@@ -278,7 +297,8 @@ TEST_F(ScaleTest, InertiaIsTheExactAffineTransform) {
 // An ellipsoid turned against its body, scaled by different factors per direction, is the
 // exact image of the original: every scaled surface point lies on the new ellipsoid.
 TEST_F(ScaleTest, ATurnedEllipsoidGetsExactNewAxes) {
-  WriteDeck("", R"(<ORIENTATION.SUCCESSIVE_ROT NAME="Tilt_ori" AXIS_1="Z" R1="0.5" AXIS_2="X" R2="0.3"/>
+  WriteDeck("",
+            R"(<ORIENTATION.SUCCESSIVE_ROT NAME="Tilt_ori" AXIS_1="Z" R1="0.5" AXIS_2="X" R2="0.3"/>
 <SURFACE.ELLIPSOID NAME="B_ell" SEMI_AXIS="0.05 0.1 0.2"><CRDSYS_OBJECT_1.MB BODY="B" POS="0.01 0 -0.1" ORIENT="Tilt_ori"/></SURFACE.ELLIPSOID>
 )");
   const Eigen::Vector3d s(1.5, 0.8, 1.2);
@@ -290,15 +310,18 @@ TEST_F(ScaleTest, ATurnedEllipsoidGetsExactNewAxes) {
   const DeckIndex index(r->deck, d);
   auto model = sim::CompileDeck(index, d);
   ASSERT_TRUE(model) << sim::testing::Lines(d);
-  const auto it = std::find_if(model->surfaces.begin(), model->surfaces.end(), [](const auto& x) { return x.name == "B_ell"; });
+  const auto it = std::find_if(model->surfaces.begin(), model->surfaces.end(),
+                               [](const auto& x) { return x.name == "B_ell"; });
   ASSERT_NE(it, model->surfaces.end());
   const Eigen::Matrix3d R0 = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
                              Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Eigen::Vector3d a0(0.05, 0.1, 0.2), c0(0.01, 0, -0.1);
   for (int i = 0; i < 50; ++i) {
     const double u = 0.7 * i, v = 0.3 + 0.05 * i;
-    const Eigen::Vector3d local(a0[0] * std::cos(u) * std::sin(v), a0[1] * std::sin(u) * std::sin(v), a0[2] * std::cos(v));
-    const Eigen::Vector3d q = s.asDiagonal() * (c0 + R0 * local);  // the scaled image of a surface point
+    const Eigen::Vector3d local(a0[0] * std::cos(u) * std::sin(v),
+                                a0[1] * std::sin(u) * std::sin(v), a0[2] * std::cos(v));
+    const Eigen::Vector3d q =
+        s.asDiagonal() * (c0 + R0 * local);  // the scaled image of a surface point
     const Eigen::Vector3d m = it->R_BS.transpose() * (q - it->p_BS);
     const double f = (m.array() / it->semi_axes.array()).square().sum();
     EXPECT_NEAR(f, 1.0, 1e-7) << i;
@@ -354,7 +377,8 @@ TEST_F(ScaleTest, ADefineWithTwoLawsIsRefused) {
   Write("t_usr.xml", usr);
   Diagnostics diag;
   EXPECT_FALSE(ScaleWith(Par(), Factors(1.5, 2), diag));
-  EXPECT_NE(sim::testing::Lines(diag).find("DEFINE 'FLevel' is used where it scales by"), std::string::npos)
+  EXPECT_NE(sim::testing::Lines(diag).find("DEFINE 'FLevel' is used where it scales by"),
+            std::string::npos)
       << sim::testing::Lines(diag);
 }
 
@@ -363,9 +387,11 @@ TEST_F(ScaleTest, ADefineWithTwoLawsIsRefused) {
 // switch compares with scales by the moment law; the scaled deck compiles with the sensor
 // reading the transverse resultant.
 TEST_F(ScaleTest, ASwitchDefineIsCarriedUnscaled) {
-  WriteDeck(R"(<DEFINE VAR_NAME="TrigComp" VALUE="XY"/>
+  WriteDeck(
+      R"(<DEFINE VAR_NAME="TrigComp" VALUE="XY"/>
 <DEFINE VAR_NAME="TLevel" VALUE="40"/>
-)", R"(<SENSOR.JOINT_CONSTRAINT NAME="Trig_snsr" JOINT="AB_jnt" SIGNAL_TYPE="TORQUE" COMP="#TrigComp"/>
+)",
+      R"(<SENSOR.JOINT_CONSTRAINT NAME="Trig_snsr" JOINT="AB_jnt" SIGNAL_TYPE="TORQUE" COMP="#TrigComp"/>
 <SWITCH.SENSOR NAME="Trig_swi" SENSOR="Trig_snsr" LEVEL="#TLevel"/>
 )");
   const double l = 1.3, mu = l * l * l;
@@ -385,7 +411,8 @@ TEST_F(ScaleTest, ASwitchDefineIsCarriedUnscaled) {
   EXPECT_EQ(comp->Value("VALUE"), "XY");
   EXPECT_NEAR(std::stod(std::string(level->Value("VALUE"))), 40 * l * l * l, 1e-9);
   for (const DefineChange& c : r->defines) EXPECT_NE(c.name, "TrigComp");
-  EXPECT_EQ(Find(r->deck.documents[1].node, "SENSOR.JOINT_CONSTRAINT", "Trig_snsr")->Value("COMP"), "#TrigComp");
+  EXPECT_EQ(Find(r->deck.documents[1].node, "SENSOR.JOINT_CONSTRAINT", "Trig_snsr")->Value("COMP"),
+            "#TrigComp");
   Diagnostics check;
   const DeckIndex index(r->deck, check);
   CheckDeck(r->deck, check);
@@ -458,12 +485,19 @@ TEST(ScaleModelTest, UnitFactorsReproduceThePedestrian) {
 TEST_F(ScaleTest, ParErrorsNameTheFileAndLine) {
   WriteDeck();
   Diagnostics diag;
-  EXPECT_FALSE(ReadParModel(Par("", "<PART NAME=\"Tail\" BODIES=\"A\" DEPTH=\"chest_depth\" BREADTH=\"chest_depth\" LENGTH=\"stature\"/>\n"), diag));
-  EXPECT_NE(sim::testing::Lines(diag).find("PART NAME 'Tail' is not one of the 14 parts"), std::string::npos);
+  EXPECT_FALSE(ReadParModel(Par("",
+                                "<PART NAME=\"Tail\" BODIES=\"A\" DEPTH=\"chest_depth\" "
+                                "BREADTH=\"chest_depth\" LENGTH=\"stature\"/>\n"),
+                            diag));
+  EXPECT_NE(sim::testing::Lines(diag).find("PART NAME 'Tail' is not one of the 14 parts"),
+            std::string::npos);
   // A body of the deck in no part, and a part naming a body the deck lacks.
   Diagnostics d2;
-  const std::string p = Par("", "<PART NAME=\"Pelvis\" BODIES=\"A Z\" DEPTH=\"chest_depth\" BREADTH=\"chest_breadth\" LENGTH=\"seated_height\"/>\n"
-                                "<PART NAME=\"UpperLeg\" BODIES=\"\" DEPTH=\"chest_depth\" BREADTH=\"chest_breadth\" LENGTH=\"seated_height\"/>\n");
+  const std::string p = Par("",
+                            "<PART NAME=\"Pelvis\" BODIES=\"A Z\" DEPTH=\"chest_depth\" "
+                            "BREADTH=\"chest_breadth\" LENGTH=\"seated_height\"/>\n"
+                            "<PART NAME=\"UpperLeg\" BODIES=\"\" DEPTH=\"chest_depth\" "
+                            "BREADTH=\"chest_breadth\" LENGTH=\"seated_height\"/>\n");
   EXPECT_FALSE(ScaleWith(p, Factors(1, 1), d2));
   const std::string l2 = sim::testing::Lines(d2);
   EXPECT_NE(l2.find("lists body 'Z', which the deck"), std::string::npos) << l2;
@@ -474,39 +508,53 @@ TEST_F(ScaleTest, ParErrorsNameTheFileAndLine) {
 TEST_F(ScaleTest, TargetAndFactorErrorsNameTheFileLineAndValue) {
   Diagnostics d;
   EXPECT_FALSE(ReadFactorFile(Write("f.csv", "part,depth,breadth,length,mass\nHead,1,0,1,1\n"), d));
-  EXPECT_NE(sim::testing::Lines(d).find("f.csv:2: error: part 'Head': factor '0' must be a number > 0"), std::string::npos)
+  EXPECT_NE(
+      sim::testing::Lines(d).find("f.csv:2: error: part 'Head': factor '0' must be a number > 0"),
+      std::string::npos)
       << sim::testing::Lines(d);
   Diagnostics d2;
   EXPECT_FALSE(ReadFactorFile(Write("g.csv", "part,depth,breadth,length,mass\nHead,1,1,1\n"), d2));
-  EXPECT_NE(sim::testing::Lines(d2).find("g.csv:2: error: part 'Head' needs 4 factors"), std::string::npos);
+  EXPECT_NE(sim::testing::Lines(d2).find("g.csv:2: error: part 'Head' needs 4 factors"),
+            std::string::npos);
   EXPECT_NE(sim::testing::Lines(d2).find("part 'Neck' has no factors"), std::string::npos);
   Diagnostics d3;
   EXPECT_FALSE(ReadTargetFile(Write("t.csv", "dimension,value,unit\nstature,5.7,ft\n"), d3));
-  EXPECT_NE(sim::testing::Lines(d3).find("t.csv:2: error: 'stature': unit 'ft' is not m, cm, mm or in"), std::string::npos)
+  EXPECT_NE(
+      sim::testing::Lines(d3).find("t.csv:2: error: 'stature': unit 'ft' is not m, cm, mm or in"),
+      std::string::npos)
       << sim::testing::Lines(d3);
   Diagnostics d4;
   EXPECT_FALSE(ReadTargetFile(Write("u.csv", "dim,value\n"), d4));
-  EXPECT_NE(sim::testing::Lines(d4).find("u.csv:1: error: the header is 'dim,value'"), std::string::npos);
+  EXPECT_NE(sim::testing::Lines(d4).find("u.csv:1: error: the header is 'dim,value'"),
+            std::string::npos);
   // Plausibility: a stature of 174 m (cm written as m) and a chest breadth in mm as m.
   WriteDeck();
   Diagnostics d5;
   auto par = ReadParModel(Par(), d5);
   ASSERT_TRUE(par) << sim::testing::Lines(d5);
-  auto t = ReadTargetFile(Write("v.csv", "dimension,value,unit\nstature,174,m\nweight,70,kg\n"), d5);
+  auto t =
+      ReadTargetFile(Write("v.csv", "dimension,value,unit\nstature,174,m\nweight,70,kg\n"), d5);
   ASSERT_TRUE(t);
   EXPECT_FALSE(FillTarget(*par, *t, d5));
-  EXPECT_NE(sim::testing::Lines(d5).find("v.csv:2: error: stature 174 m is outside plausible human statures"), std::string::npos);
+  EXPECT_NE(sim::testing::Lines(d5).find(
+                "v.csv:2: error: stature 174 m is outside plausible human statures"),
+            std::string::npos);
   Diagnostics d6;
-  auto t6 = ReadTargetFile(Write("w.csv", "dimension,value,unit\nstature,1.8,m\nweight,70,kg\nchest_breadth,300,m\n"), d6);
+  auto t6 = ReadTargetFile(
+      Write("w.csv", "dimension,value,unit\nstature,1.8,m\nweight,70,kg\nchest_breadth,300,m\n"),
+      d6);
   ASSERT_TRUE(t6);
   EXPECT_FALSE(FillTarget(*par, *t6, d6));
-  EXPECT_NE(sim::testing::Lines(d6).find("w.csv:4: error: 'chest_breadth' = 300 m is not plausible"), std::string::npos)
+  EXPECT_NE(
+      sim::testing::Lines(d6).find("w.csv:4: error: 'chest_breadth' = 300 m is not plausible"),
+      std::string::npos)
       << sim::testing::Lines(d6);
   Diagnostics d7;
   auto t7 = ReadTargetFile(Write("x.csv", "dimension,value,unit\nseated_height,0.9,m\n"), d7);
   ASSERT_TRUE(t7);
   EXPECT_FALSE(FillTarget(*par, *t7, d7));
-  EXPECT_NE(sim::testing::Lines(d7).find("needs at least 'stature' and 'weight'"), std::string::npos);
+  EXPECT_NE(sim::testing::Lines(d7).find("needs at least 'stature' and 'weight'"),
+            std::string::npos);
 }
 
 // Errors met while scaling name the file and line of the value: a table row that is not a
@@ -523,7 +571,8 @@ TEST_F(ScaleTest, ScalingErrorsNameTheirLine) {
   Write("t_inc.xml", inc);
   Diagnostics d;
   EXPECT_FALSE(ScaleWith(Par(), Factors(1.2, 1.728), d));
-  EXPECT_NE(sim::testing::Lines(d).find("t_inc.xml:9: error: column YI needs a finite number, got 'lots'"),
+  EXPECT_NE(sim::testing::Lines(d).find(
+                "t_inc.xml:9: error: column YI needs a finite number, got 'lots'"),
             std::string::npos)
       << sim::testing::Lines(d);
 
@@ -531,13 +580,15 @@ TEST_F(ScaleTest, ScalingErrorsNameTheirLine) {
   Diagnostics d2;
   const auto par = ReadParModel(Par(), d2);
   ASSERT_TRUE(par);
-  auto t = ReadTargetFile(Write("d.csv", "dimension,value,unit\nstature,1.8,m\nweight,70,kg\n"
-                                         "define,NoSuchLevel,300,N\n"),
+  auto t = ReadTargetFile(Write("d.csv",
+                                "dimension,value,unit\nstature,1.8,m\nweight,70,kg\n"
+                                "define,NoSuchLevel,300,N\n"),
                           d2);
   ASSERT_TRUE(t && FillTarget(*par, *t, d2)) << sim::testing::Lines(d2);
   EXPECT_FALSE(ScaleModel(*par, *t, {}, d2));
-  EXPECT_NE(sim::testing::Lines(d2).find("d.csv:4: error: the target sets DEFINE 'NoSuchLevel' (300), which the model "
-                                         "does not use"),
+  EXPECT_NE(sim::testing::Lines(d2).find(
+                "d.csv:4: error: the target sets DEFINE 'NoSuchLevel' (300), which the model "
+                "does not use"),
             std::string::npos)
       << sim::testing::Lines(d2);
 }
@@ -547,33 +598,44 @@ TEST_F(ScaleTest, ScalingErrorsNameTheirLine) {
 TEST_F(ScaleTest, EveryParErrorNamesItsLine) {
   WriteDeck();
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"<DIMENSION KEY=\"girth\" VALUE=\"1\" UNIT=\"m\"/>\n", "t.par:51: error: DIMENSION KEY 'girth' is not one of the 35"},
+      {"<DIMENSION KEY=\"girth\" VALUE=\"1\" UNIT=\"m\"/>\n",
+       "t.par:51: error: DIMENSION KEY 'girth' is not one of the 35"},
       {"<DIMENSION KEY=\"stature\" VALUE=\"tall\" UNIT=\"m\"/>\n",
        "t.par:51: error: DIMENSION 'stature': VALUE 'tall' UNIT 'm' is not a positive value"},
-      {"<DIMENSION KEY=\"stature\" VALUE=\"2\" UNIT=\"m\"/>\n", "t.par:51: error: DIMENSION 'stature' is given twice"},
-      {"<PART NAME=\"Head\" BODIES=\"\" DEPTH=\"chest_depth\" BREADTH=\"chest_breadth\" LENGTH=\"seated_height\"/>\n",
+      {"<DIMENSION KEY=\"stature\" VALUE=\"2\" UNIT=\"m\"/>\n",
+       "t.par:51: error: DIMENSION 'stature' is given twice"},
+      {"<PART NAME=\"Head\" BODIES=\"\" DEPTH=\"chest_depth\" BREADTH=\"chest_breadth\" "
+       "LENGTH=\"seated_height\"/>\n",
        "t.par:51: error: PART 'Head' is given twice"},
       {"<POSTURE NAME=\"Sit\"><JOINT_POSITION JOINT=\"AB_jnt\" D1=\"0\"/></POSTURE>\n",
        "t.par:51: error: <JOINT_POSITION> in a POSTURE: only JOINT_POS is allowed"},
-      {"<JOINT_PART JOINT=\"AB_jnt\" PART=\"Tail\"/>\n", "t.par:51: error: JOINT_PART PART 'Tail' is not a part"},
-      {"<GROUND JOINT=\"Root_jnt\" DOF=\"R3\" SURFACES=\"B_pln\"/>\n", "t.par:51: error: GROUND DOF 'R3' is not D1, D2 or D3"},
-      {"<GROUND JOINT=\"Root_jnt\" DOF=\"D3\" SURFACES=\"\"/>\n", "t.par:51: error: GROUND has no SURFACES"},
+      {"<JOINT_PART JOINT=\"AB_jnt\" PART=\"Tail\"/>\n",
+       "t.par:51: error: JOINT_PART PART 'Tail' is not a part"},
+      {"<GROUND JOINT=\"Root_jnt\" DOF=\"R3\" SURFACES=\"B_pln\"/>\n",
+       "t.par:51: error: GROUND DOF 'R3' is not D1, D2 or D3"},
+      {"<GROUND JOINT=\"Root_jnt\" DOF=\"D3\" SURFACES=\"\"/>\n",
+       "t.par:51: error: GROUND has no SURFACES"},
       {"<MEASURE DIMENSION=\"reach\" TYPE=\"HEIGHT\" TOP=\"A_ell\" BOTTOM=\"B_pln\"/>\n",
        "t.par:51: error: MEASURE DIMENSION 'reach' is not a dimension key"},
       {"<MEASURE DIMENSION=\"stature\" TYPE=\"WIDTH\" SURFACES=\"A_ell\"/>\n",
        "t.par:51: error: MEASURE TYPE 'WIDTH' is not HEIGHT, LENGTH_X, BREADTH, DEPTH or MASS"},
-      {"<MEASURE DIMENSION=\"stature\" TYPE=\"HEIGHT\" TOP=\"A_ell\"/>\n", "t.par:51: error: MEASURE HEIGHT needs TOP and BOTTOM surfaces"},
-      {"<MEASURE DIMENSION=\"chest_breadth\" TYPE=\"BREADTH\"/>\n", "t.par:51: error: MEASURE BREADTH needs SURFACES"},
-      {"<MEASURE DIMENSION=\"stature\" TYPE=\"HEIGHT\" TOP=\"A_ell\" BOTTOM=\"B_pln\" POSTURE=\"Sit\"/>\n",
+      {"<MEASURE DIMENSION=\"stature\" TYPE=\"HEIGHT\" TOP=\"A_ell\"/>\n",
+       "t.par:51: error: MEASURE HEIGHT needs TOP and BOTTOM surfaces"},
+      {"<MEASURE DIMENSION=\"chest_breadth\" TYPE=\"BREADTH\"/>\n",
+       "t.par:51: error: MEASURE BREADTH needs SURFACES"},
+      {"<MEASURE DIMENSION=\"stature\" TYPE=\"HEIGHT\" TOP=\"A_ell\" BOTTOM=\"B_pln\" "
+       "POSTURE=\"Sit\"/>\n",
        "t.par:51: error: MEASURE POSTURE 'Sit' is not a POSTURE of this file"},
-      {"<MEASURE DIMENSION=\"stature\" TYPE=\"HEIGHT\" TOP=\"A_ell\" BOTTOM=\"B_pln\" ADJUST=\"Pelvis.height\"/>\n",
+      {"<MEASURE DIMENSION=\"stature\" TYPE=\"HEIGHT\" TOP=\"A_ell\" BOTTOM=\"B_pln\" "
+       "ADJUST=\"Pelvis.height\"/>\n",
        "t.par:51: error: MEASURE ADJUST 'Pelvis.height' is not PART.depth|breadth|length"},
       {"<SEAT NAME=\"x\"/>\n", "t.par:51: error: <SEAT> is not part of a parameter model"},
   };
   for (const auto& [extra, want] : cases) {
     Diagnostics d;
     EXPECT_FALSE(ReadParModel(Par(extra), d)) << want;
-    EXPECT_NE(sim::testing::Lines(d).find(want), std::string::npos) << want << "\n" << sim::testing::Lines(d);
+    EXPECT_NE(sim::testing::Lines(d).find(want), std::string::npos) << want << "\n"
+                                                                    << sim::testing::Lines(d);
   }
   // The root's attributes, a missing part and a missing dimension: the root's line.
   std::string root;
@@ -583,21 +645,25 @@ TEST_F(ScaleTest, EveryParErrorNamesItsLine) {
   }
   const std::string attrs = "VERSION=\"1\" USER_FILE=\"t_usr.xml\" SEX=\"M\"";
   root.replace(root.find(attrs), attrs.size(), "VERSION=\"2\" SEX=\"X\"");
-  root.erase(root.find("<PART NAME=\"Neck\""), root.find('\n', root.find("<PART NAME=\"Neck\"")) + 1 - root.find("<PART NAME=\"Neck\""));
+  root.erase(root.find("<PART NAME=\"Neck\""), root.find('\n', root.find("<PART NAME=\"Neck\"")) +
+                                                   1 - root.find("<PART NAME=\"Neck\""));
   root.erase(root.find("<DIMENSION KEY=\"head_length\""),
-             root.find('\n', root.find("<DIMENSION KEY=\"head_length\"")) + 1 - root.find("<DIMENSION KEY=\"head_length\""));
+             root.find('\n', root.find("<DIMENSION KEY=\"head_length\"")) + 1 -
+                 root.find("<DIMENSION KEY=\"head_length\""));
   Diagnostics d;
   EXPECT_FALSE(ReadParModel(Write("r.par", root), d));
   const std::string l = sim::testing::Lines(d);
-  for (const char* want : {"r.par:1: error: VERSION '2' is not 1", "r.par:1: error: USER_FILE is missing",
-                           "r.par:1: error: SEX 'X' is not M or F", "r.par:1: error: PART 'Neck' is missing",
-                           "r.par:1: error: DIMENSION 'head_length' (#7) is missing"}) {
+  for (const char* want :
+       {"r.par:1: error: VERSION '2' is not 1", "r.par:1: error: USER_FILE is missing",
+        "r.par:1: error: SEX 'X' is not M or F", "r.par:1: error: PART 'Neck' is missing",
+        "r.par:1: error: DIMENSION 'head_length' (#7) is missing"}) {
     EXPECT_NE(l.find(want), std::string::npos) << want << "\n" << l;
   }
   // A root element that is not a parameter model.
   Diagnostics d2;
   EXPECT_FALSE(ReadParModel(Write("m.par", "<MADYMO/>\n"), d2));
-  EXPECT_NE(sim::testing::Lines(d2).find("m.par:1: error: root element is <MADYMO>, expected <MANIKIN_PARAMETER_MODEL>"),
+  EXPECT_NE(sim::testing::Lines(d2).find(
+                "m.par:1: error: root element is <MADYMO>, expected <MANIKIN_PARAMETER_MODEL>"),
             std::string::npos)
       << sim::testing::Lines(d2);
 }
@@ -609,7 +675,8 @@ TEST_F(ScaleTest, TargetRowErrorsNameTheirLine) {
       {"sex,W\n", "r.csv:2: error: 'sex' needs M or F"},
       {"age,140\n", "r.csv:2: error: 'age' needs an age in years (0 .. 120)"},
       {"define,Lvl,300\n", "r.csv:2: error: a 'define' row is 'define,NAME,value,unit[,source]'"},
-      {"define,Lvl,300,lbf\n", "r.csv:2: error: define 'Lvl': unit 'lbf' is not N, kN, N*m, kN*m, m, mm, kg or s"},
+      {"define,Lvl,300,lbf\n",
+       "r.csv:2: error: define 'Lvl': unit 'lbf' is not N, kN, N*m, kN*m, m, mm, kg or s"},
       {"define,Lvl,high,N\n", "r.csv:2: error: define 'Lvl': value 'high' is not a number"},
       {"girth,1,m\n", "r.csv:2: error: 'girth' is not one of the 35 dimension keys"},
       {"stature,tall,m\n", "r.csv:2: error: 'stature': value 'tall' is not a number"},
@@ -619,15 +686,21 @@ TEST_F(ScaleTest, TargetRowErrorsNameTheirLine) {
   for (const auto& [rows, want] : cases) {
     Diagnostics d;
     EXPECT_FALSE(ReadTargetFile(Write("r.csv", "dimension,value,unit\n" + rows), d)) << want;
-    EXPECT_NE(sim::testing::Lines(d).find(want), std::string::npos) << want << "\n" << sim::testing::Lines(d);
+    EXPECT_NE(sim::testing::Lines(d).find(want), std::string::npos) << want << "\n"
+                                                                    << sim::testing::Lines(d);
   }
   Diagnostics d;
   EXPECT_FALSE(ReadTargetFile((dir_ / "none.csv").string(), d));
-  EXPECT_NE(sim::testing::Lines(d).find("none.csv: error: cannot open the file"), std::string::npos) << sim::testing::Lines(d);
+  EXPECT_NE(sim::testing::Lines(d).find("none.csv: error: cannot open the file"), std::string::npos)
+      << sim::testing::Lines(d);
   Diagnostics d2;
-  EXPECT_FALSE(ReadFactorFile(Write("h.csv", "part,depth,breadth,length,mass\nTail,1,1,1,1\nHead,1,20,1,1\n"), d2));
-  EXPECT_NE(sim::testing::Lines(d2).find("h.csv:2: error: 'Tail' is not a body part"), std::string::npos) << sim::testing::Lines(d2);
-  EXPECT_NE(sim::testing::Lines(d2).find("h.csv:3: error: part 'Head': factor 20 is outside the plausible range 0.1 .. 10"),
+  EXPECT_FALSE(ReadFactorFile(
+      Write("h.csv", "part,depth,breadth,length,mass\nTail,1,1,1,1\nHead,1,20,1,1\n"), d2));
+  EXPECT_NE(sim::testing::Lines(d2).find("h.csv:2: error: 'Tail' is not a body part"),
+            std::string::npos)
+      << sim::testing::Lines(d2);
+  EXPECT_NE(sim::testing::Lines(d2).find(
+                "h.csv:3: error: part 'Head': factor 20 is outside the plausible range 0.1 .. 10"),
             std::string::npos)
       << sim::testing::Lines(d2);
 }
@@ -635,7 +708,8 @@ TEST_F(ScaleTest, TargetRowErrorsNameTheirLine) {
 // A cylinder whose axes are a permutation of its body's scales exactly by the permuted
 // factors; turned otherwise with different factors per direction, it is refused.
 TEST_F(ScaleTest, ACylinderScalesAlongItsOwnAxesOrIsRefused) {
-  const std::string quarter = R"(<ORIENTATION.SUCCESSIVE_ROT NAME="Quarter_ori" AXIS_1="X" R1="1.5707963267948966"/>
+  const std::string quarter =
+      R"(<ORIENTATION.SUCCESSIVE_ROT NAME="Quarter_ori" AXIS_1="X" R1="1.5707963267948966"/>
 <SURFACE.CYLINDER NAME="B_cyl" RADIUS="0.05" LENGTH="0.3"><CRDSYS_OBJECT_1.MB BODY="B" ORIENT="Quarter_ori"/></SURFACE.CYLINDER>
 )";
   WriteDeck("", quarter);
@@ -652,7 +726,9 @@ TEST_F(ScaleTest, ACylinderScalesAlongItsOwnAxesOrIsRefused) {
   WriteDeck("", turned);
   Diagnostics d2;
   EXPECT_FALSE(ScaleWith(Par(), Factors(1, 1, "UpperLeg,1.5,0.8,1.2,1"), d2));
-  EXPECT_NE(sim::testing::Lines(d2).find("SURFACE.CYLINDER 'B_cyl' is turned against its body's axes"), std::string::npos)
+  EXPECT_NE(
+      sim::testing::Lines(d2).find("SURFACE.CYLINDER 'B_cyl' is turned against its body's axes"),
+      std::string::npos)
       << sim::testing::Lines(d2);
 }
 
@@ -667,19 +743,23 @@ TEST(ScaleRegressionTest, PredictsFromTheTableAndWarnsOutsideItsData) {
   EXPECT_GT(t->residual_sd.at("seated_height"), 0.01);
   Diagnostics d2;
   ASSERT_TRUE(RegressionTarget({"F", 1.95, 60, std::nullopt}, d2));
-  EXPECT_NE(sim::testing::Lines(d2).find("outside the data the regression was fitted on"), std::string::npos);
+  EXPECT_NE(sim::testing::Lines(d2).find("outside the data the regression was fitted on"),
+            std::string::npos);
   // Below 17 years: the child table (regression_child.csv, boys' seated height:
   // 0.179689 + 0.38376405 H + 0.00118071 W - 0.0022957 age), a warning, and only the
   // dimensions the child data cover.
   Diagnostics d3;
   auto c = RegressionTarget({"M", 1.1, 20, 6.0}, d3);
   ASSERT_TRUE(c);
-  EXPECT_NE(sim::testing::Lines(d3).find("Child targets from a regression are less reliable"), std::string::npos);
-  EXPECT_NEAR(c->values.at("seated_height"), 0.179689 + 0.38376405 * 1.1 + 0.00118071 * 20 - 0.0022957 * 6, 1e-7);
+  EXPECT_NE(sim::testing::Lines(d3).find("Child targets from a regression are less reliable"),
+            std::string::npos);
+  EXPECT_NEAR(c->values.at("seated_height"),
+              0.179689 + 0.38376405 * 1.1 + 0.00118071 * 20 - 0.0022957 * 6, 1e-7);
   EXPECT_EQ(c->values.count("chest_depth"), 0u);
   Diagnostics d3b;
   ASSERT_TRUE(RegressionTarget({"F", 1.0, 15, 1.0}, d3b));
-  EXPECT_NE(sim::testing::Lines(d3b).find("lies outside the child data"), std::string::npos) << sim::testing::Lines(d3b);
+  EXPECT_NE(sim::testing::Lines(d3b).find("lies outside the child data"), std::string::npos)
+      << sim::testing::Lines(d3b);
   Diagnostics d4;
   EXPECT_FALSE(RegressionTarget({"M", 3.0, 80, std::nullopt}, d4));
   EXPECT_FALSE(RegressionTarget({"X", 1.7, 80, std::nullopt}, d4));

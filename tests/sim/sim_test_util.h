@@ -24,7 +24,8 @@ inline Eigen::Vector3d RandomVector(std::mt19937& rng, double scale) {
 inline Eigen::Matrix3d RandomInertia(std::mt19937& rng, double mass) {
   std::uniform_real_distribution<double> u(0.05, 0.4);
   const double a = u(rng), b = u(rng), c = u(rng);
-  const Eigen::Vector3d p(mass * (b * b + c * c) / 12, mass * (a * a + c * c) / 12, mass * (a * a + b * b) / 12);
+  const Eigen::Vector3d p(mass * (b * b + c * c) / 12, mass * (a * a + c * c) / 12,
+                          mass * (a * a + b * b) / 12);
   const Eigen::Matrix3d R = RandomRotation(rng);
   return R * p.asDiagonal() * R.transpose();
 }
@@ -32,17 +33,20 @@ inline Eigen::Matrix3d RandomInertia(std::mt19937& rng, double mass) {
 // A random tree of `n` links with random primitives (every kind), each carrying a body.
 inline Model RandomTree(std::mt19937& rng, int n, bool with_free_root = true) {
   Model m;
-  const Primitive kinds[] = {Primitive::kRevoluteX, Primitive::kRevoluteY, Primitive::kRevoluteZ,
+  const Primitive kinds[] = {Primitive::kRevoluteX,  Primitive::kRevoluteY,  Primitive::kRevoluteZ,
                              Primitive::kPrismaticX, Primitive::kPrismaticY, Primitive::kPrismaticZ,
-                             Primitive::kSpherical, Primitive::kFree, Primitive::kFixed};
+                             Primitive::kSpherical,  Primitive::kFree,       Primitive::kFixed};
   for (int i = 0; i < n; ++i) {
     const LinkIndex parent = i == 0 ? kWorld : static_cast<LinkIndex>(rng() % i);
-    const Primitive p = i == 0 && with_free_root ? Primitive::kFree : kinds[rng() % std::size(kinds)];
+    const Primitive p =
+        i == 0 && with_free_root ? Primitive::kFree : kinds[rng() % std::size(kinds)];
     m.joint_name.push_back("J" + std::to_string(i));
-    const LinkIndex l = m.AddLink(parent, p, SpatialTransform::FromPose(RandomRotation(rng), RandomVector(rng, 0.3)), i);
+    const LinkIndex l = m.AddLink(
+        parent, p, SpatialTransform::FromPose(RandomRotation(rng), RandomVector(rng, 0.3)), i);
     std::uniform_real_distribution<double> mass(0.5, 5.0);
     const double mi = mass(rng);
-    m.AddBody("B" + std::to_string(i), l, SpatialTransform::FromPose(RandomRotation(rng), RandomVector(rng, 0.1)), mi,
+    m.AddBody("B" + std::to_string(i), l,
+              SpatialTransform::FromPose(RandomRotation(rng), RandomVector(rng, 0.1)), mi,
               RandomVector(rng, 0.1), RandomInertia(rng, mi));
   }
   m.ResetInitialState();

@@ -51,7 +51,8 @@ TEST(SummaryTest, MassesCentresInertiasAndCounts) {
   EXPECT_EQ(s.bodies[0].system, "S");
   EXPECT_DOUBLE_EQ(s.bodies[0].mass, 2.0);
   EXPECT_NEAR((s.bodies[0].cog_W - Eigen::Vector3d(1, 0, 0.1)).norm(), 0.0, 1e-12);
-  EXPECT_NEAR((s.bodies[1].cog_W - Eigen::Vector3d(0, 0, 1.5)).norm(), 0.0, 1e-12) << s.bodies[1].cog_W.transpose();
+  EXPECT_NEAR((s.bodies[1].cog_W - Eigen::Vector3d(0, 0, 1.5)).norm(), 0.0, 1e-12)
+      << s.bodies[1].cog_W.transpose();
   EXPECT_NEAR(s.bodies[1].principal[0], 1.0, 1e-12);
   EXPECT_NEAR(s.bodies[1].principal[1], 1.5, 1e-12);
   EXPECT_NEAR(s.bodies[1].principal[2], 2.5, 1e-12);
@@ -68,11 +69,16 @@ TEST(SummaryTest, MassesCentresInertiasAndCounts) {
   ASSERT_EQ(s.contacts.size(), 1u);
   EXPECT_EQ(s.contacts[0].npairs, 2);
   const std::string text = FormatModelSummary(s);
-  EXPECT_NE(text.find("  T           1      1     1      6.000   0.0000   0.0000   1.5000\n"), std::string::npos) << text;
-  EXPECT_NE(text.find("joints: 2 with 7 degrees of freedom, 1 locked at the start: JOINT.FREE 1, JOINT.REVO 1\n"),
+  EXPECT_NE(text.find("  T           1      1     1      6.000   0.0000   0.0000   1.5000\n"),
             std::string::npos)
       << text;
-  EXPECT_NE(text.find("contacts: 1 with 2 candidate surface pairs\n  A-Floor     2 pairs\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("joints: 2 with 7 degrees of freedom, 1 locked at the start: JOINT.FREE 1, "
+                      "JOINT.REVO 1\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("contacts: 1 with 2 candidate surface pairs\n  A-Floor     2 pairs\n"),
+            std::string::npos)
+      << text;
 }
 
 }  // namespace

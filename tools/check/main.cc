@@ -12,7 +12,8 @@
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: manikin-check deck.xml [--strict] [--format text|json] [--summary] [-I dir]...
+constexpr const char* kUsage =
+    R"(usage: manikin-check deck.xml [--strict] [--format text|json] [--summary] [-I dir]...
 
 Validates a Manikin/MADYMO-XML deck and every file it includes and reports every
 problem found, as 'file:line: error|warning: message' on stderr, sorted by file
@@ -47,7 +48,8 @@ int main(int argc, char** argv) {
       .Positional("the deck", &deck);
   if (const std::optional<int> rc = args.Parse(argc, argv)) return *rc;
   if (summary && format_name == "json") {
-    return cli::UsageError(tool, "--summary prints a text table; it does not combine with --format json");
+    return cli::UsageError(tool,
+                           "--summary prints a text table; it does not combine with --format json");
   }
   if (format_name == "json") {
     format = cli::Format::kJson;
@@ -61,9 +63,10 @@ int main(int argc, char** argv) {
     cli::PrintDiagnostics(diag.items(), format);
     const bool failed = diag.HasErrors() || (strict && diag.warning_count() > 0);
     if (format == cli::Format::kText) {
-      std::cerr << deck << ": " << diag.error_count() << " error" << (diag.error_count() == 1 ? "" : "s")
-                << ", " << diag.warning_count() << " warning" << (diag.warning_count() == 1 ? "" : "s")
-                << (failed ? "" : " - ok") << "\n";
+      std::cerr << deck << ": " << diag.error_count() << " error"
+                << (diag.error_count() == 1 ? "" : "s") << ", " << diag.warning_count()
+                << " warning" << (diag.warning_count() == 1 ? "" : "s") << (failed ? "" : " - ok")
+                << "\n";
     }
     if (failed || !summary) return failed ? cli::kExitFailed : cli::kExitOk;
     // The summary is of the compiled model, as manikin-sim would run it.

@@ -16,7 +16,8 @@ void PrintDiagnostics(const std::vector<Diagnostic>& items, Format format) {
 }
 
 int UsageError(const std::string& tool, const std::string& message) {
-  std::cerr << tool << ": " << message << "\n" << "Try '" << tool << " --help'.\n";
+  std::cerr << tool << ": " << message << "\n"
+            << "Try '" << tool << " --help'.\n";
   return kExitUsage;
 }
 
@@ -41,7 +42,8 @@ bool IsLong(const std::string& s) { return s.size() > 2 && s[0] == '-' && s[1] =
 
 }  // namespace
 
-ArgParser::ArgParser(std::string tool, std::string usage) : tool_(std::move(tool)), usage_(std::move(usage)) {}
+ArgParser::ArgParser(std::string tool, std::string usage)
+    : tool_(std::move(tool)), usage_(std::move(usage)) {}
 
 ArgParser& ArgParser::Flag(const std::string& names, bool* out) {
   options_.push_back({SplitNames(names), Kind::kFlag, "", out});
@@ -53,13 +55,14 @@ ArgParser& ArgParser::Value(const std::string& names, const std::string& what, s
   return *this;
 }
 
-ArgParser& ArgParser::Number(const std::string& names, const std::string& what, std::optional<double>* out) {
+ArgParser& ArgParser::Number(const std::string& names, const std::string& what,
+                             std::optional<double>* out) {
   options_.push_back({SplitNames(names), Kind::kNumber, what, out});
   return *this;
 }
 
-ArgParser& ArgParser::Repeated(const std::string& names, const std::string& what, std::vector<std::string>* out,
-                               bool joinable) {
+ArgParser& ArgParser::Repeated(const std::string& names, const std::string& what,
+                               std::vector<std::string>* out, bool joinable) {
   options_.push_back({SplitNames(names), Kind::kRepeated, what, out, joinable});
   return *this;
 }
@@ -108,8 +111,9 @@ std::optional<int> ArgParser::Take(Option& o, const std::string& spelling, const
         const std::optional<double> v = ParseNumberArgument(value);
         if (!v) {
           const bool comma = std::string(value).find(',') != std::string::npos;
-          return UsageError(tool_, spelling + " '" + value + "' is not a number (" + o.what + ")" +
-                                       (comma ? "; numbers take a decimal point: 0.5, not 0,5" : ""));
+          return UsageError(tool_,
+                            spelling + " '" + value + "' is not a number (" + o.what + ")" +
+                                (comma ? "; numbers take a decimal point: 0.5, not 0,5" : ""));
         }
         *static_cast<std::optional<double>*>(o.out) = v;
       }
@@ -129,9 +133,12 @@ std::optional<int> ArgParser::Parse(int argc, const char* const* argv) {
       if (positional_count_ >= positionals_.size()) {
         if (positionals_.empty()) return UsageError(tool_, "unexpected argument '" + a + "'");
         std::string taken;
-        for (const auto& p : positionals_) taken += (taken.empty() ? "" : ", ") + ("'" + *p.second + "'");
-        return UsageError(tool_, "too many arguments: '" + a + "' after " + taken + " (" + positionals_.back().first +
-                                     (positionals_.size() == 1 ? " is one argument" : " is the last argument") + ")");
+        for (const auto& p : positionals_)
+          taken += (taken.empty() ? "" : ", ") + ("'" + *p.second + "'");
+        return UsageError(
+            tool_,
+            "too many arguments: '" + a + "' after " + taken + " (" + positionals_.back().first +
+                (positionals_.size() == 1 ? " is one argument" : " is the last argument") + ")");
       }
       *positionals_[positional_count_++].second = a;
       continue;

@@ -13,8 +13,8 @@ namespace manikin::cli {
 
 // Exit codes of every tool (DESIGN.md §1).
 constexpr int kExitOk = 0;
-constexpr int kExitFailed = 1;    // the input or the run failed
-constexpr int kExitUsage = 2;     // bad command line
+constexpr int kExitFailed = 1;  // the input or the run failed
+constexpr int kExitUsage = 2;   // bad command line
 
 enum class Format { kText, kJson };
 
@@ -49,14 +49,16 @@ class ArgParser {
   ArgParser& Value(const std::string& names, const std::string& what, std::string* out);
   // A number (ParseNumberArgument); "--end 'x' is not a number" otherwise.
   ArgParser& Number(const std::string& names, const std::string& what, std::optional<double>* out);
-  ArgParser& Repeated(const std::string& names, const std::string& what, std::vector<std::string>* out,
-                      bool joinable = false);
+  ArgParser& Repeated(const std::string& names, const std::string& what,
+                      std::vector<std::string>* out, bool joinable = false);
   // Positional arguments, filled in order; WHAT names each in the "too many" message.
   ArgParser& Positional(const std::string& what, std::string* out);
 
   // nullopt: go on. Otherwise the tool's exit code (help printed, or a usage error).
   std::optional<int> Parse(int argc, const char* const* argv);
-  std::optional<int> Parse(int argc, char** argv) { return Parse(argc, const_cast<const char* const*>(argv)); }
+  std::optional<int> Parse(int argc, char** argv) {
+    return Parse(argc, const_cast<const char* const*>(argv));
+  }
 
   // True when the option was on the command line (any spelling).
   bool Given(const std::string& name) const;

@@ -2,8 +2,8 @@
 // Manikin run (docs/tools/manikin-injury.md). The criteria are those manikin-sim
 // evaluates for INJURY.* elements, through the same code (manikin/sim/injury.h).
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -105,24 +105,28 @@ struct InputKind {
   std::optional<Quantity> quantity;
   const char* unit_option;
 };
-constexpr InputKind kInputKinds[] = {
-    {"--acc", Quantity::kAcceleration, "--acc-unit"}, {"--t1", Quantity::kAcceleration, "--acc-unit"},
-    {"--head", Quantity::kAcceleration, "--acc-unit"}, {"--deflection", Quantity::kLength, "--length-unit"},
-    {"--force", Quantity::kForce, "--force-unit"},    {"--moment", Quantity::kMoment, "--moment-unit"},
-    {"--signal", std::nullopt, ""}};
+constexpr InputKind kInputKinds[] = {{"--acc", Quantity::kAcceleration, "--acc-unit"},
+                                     {"--t1", Quantity::kAcceleration, "--acc-unit"},
+                                     {"--head", Quantity::kAcceleration, "--acc-unit"},
+                                     {"--deflection", Quantity::kLength, "--length-unit"},
+                                     {"--force", Quantity::kForce, "--force-unit"},
+                                     {"--moment", Quantity::kMoment, "--moment-unit"},
+                                     {"--signal", std::nullopt, ""}};
 
 // The unit options and the quantity each gives the unit of.
-constexpr std::pair<const char*, Quantity> kUnitOptions[] = {{"--time-unit", Quantity::kTime},
-                                                             {"--acc-unit", Quantity::kAcceleration},
-                                                             {"--length-unit", Quantity::kLength},
-                                                             {"--force-unit", Quantity::kForce},
-                                                             {"--moment-unit", Quantity::kMoment}};
+constexpr std::pair<const char*, Quantity> kUnitOptions[] = {
+    {"--time-unit", Quantity::kTime},
+    {"--acc-unit", Quantity::kAcceleration},
+    {"--length-unit", Quantity::kLength},
+    {"--force-unit", Quantity::kForce},
+    {"--moment-unit", Quantity::kMoment}};
 
 // The criteria the tool computes (the command-line names; see Build).
 const std::vector<std::string>& KnownCriteria() {
-  static const std::vector<std::string> k = {"HIC15", "HIC36", "HIC", "CON3MS", "CUM3MS", "VC", "CTI", "NIJ", "NTE",
-                                             "NTF",   "NCE",   "NCF", "NKM",    "NFA",    "NEA", "NFP", "NEP", "FNIC-TENSION",
-                                             "FNIC-SHEAR", "FNIC-BENDING", "FFC", "NIC", "PEAK"};
+  static const std::vector<std::string> k = {
+      "HIC15", "HIC36",        "HIC",        "CON3MS",       "CUM3MS", "VC",  "CTI", "NIJ",
+      "NTE",   "NTF",          "NCE",        "NCF",          "NKM",    "NFA", "NEA", "NFP",
+      "NEP",   "FNIC-TENSION", "FNIC-SHEAR", "FNIC-BENDING", "FFC",    "NIC", "PEAK"};
   return k;
 }
 
@@ -135,20 +139,23 @@ const std::string& OptionUnit(const Options& o, const std::string& unit_option) 
 // One input signal from columns, each converted to SI by its own unit (the units row of the
 // file, else the --*-unit option): components filtered, then the resultant of three.
 // `sign` -1 turns a deflection into the approach EvaluateInjury reads.
-InjurySignal MakeSignal(const SignalTable& table, const Options& o, const std::string& option, double sign,
-                        const std::string& filter, size_t need) {
+InjurySignal MakeSignal(const SignalTable& table, const Options& o, const std::string& option,
+                        double sign, const std::string& filter, size_t need) {
   const auto it = o.inputs.find(option);
   if (it == o.inputs.end()) throw std::invalid_argument("this criterion needs " + option);
   const InputKind& kind = *std::find_if(std::begin(kInputKinds), std::end(kInputKinds),
                                         [&](const InputKind& k) { return option == k.option; });
   const std::vector<std::string> names = SplitList(it->second);
   if (need == 1 && names.size() != 1) throw std::invalid_argument(option + " takes one column");
-  if (need == 3 && names.size() != 3) throw std::invalid_argument(option + " takes three columns (X,Y,Z; \"-\" for none)");
+  if (need == 3 && names.size() != 3)
+    throw std::invalid_argument(option + " takes three columns (X,Y,Z; \"-\" for none)");
   if (need == 0 && names.size() != 1 && names.size() != 3) {
     throw std::invalid_argument(option + " takes one resultant column or three components");
   }
   const int cfc = CfcClassOf(filter);
-  if (cfc < 0) throw std::invalid_argument("filter '" + filter + "' is not CFC60, CFC180, CFC600, CFC1000 or NONE");
+  if (cfc < 0)
+    throw std::invalid_argument("filter '" + filter +
+                                "' is not CFC60, CFC180, CFC600, CFC1000 or NONE");
   std::vector<Channel> channels;
   std::vector<std::vector<double>> raw;
   static const char* kComp[4] = {"X", "Y", "Z", "R"};
@@ -178,8 +185,8 @@ InjurySignal MakeSignal(const SignalTable& table, const Options& o, const std::s
     raw.emplace_back(table.time.size(), 0.0);
   }
   InjurySignal s{it->second, filter, "", {}, {}};
-  const double tf =
-      ColumnUnitFactor(table, static_cast<size_t>(-1), Quantity::kTime, "--time-unit", OptionUnit(o, "--time-unit"));
+  const double tf = ColumnUnitFactor(table, static_cast<size_t>(-1), Quantity::kTime, "--time-unit",
+                                     OptionUnit(o, "--time-unit"));
   for (double t : table.time) s.time.push_back(tf * t);
   CfcFilterOptions fo;
   fo.padding_time = o.padding;
@@ -189,8 +196,9 @@ InjurySignal MakeSignal(const SignalTable& table, const Options& o, const std::s
 }
 
 // The Injury descriptions and the signals of one command-line criterion (NIJ, NKM: four).
-std::vector<std::pair<Injury, std::vector<InjurySignal>>> Build(const std::string& criterion, const SignalTable& table,
-                                                               const Options& o) {
+std::vector<std::pair<Injury, std::vector<InjurySignal>>> Build(const std::string& criterion,
+                                                                const SignalTable& table,
+                                                                const Options& o) {
   auto acc = [&](size_t need) { return MakeSignal(table, o, "--acc", 1.0, o.filter, need); };
   auto distance = [&] {
     // EvaluateInjury takes the deflection as the approach of two points: D = d(0) - d(t).
@@ -200,7 +208,8 @@ std::vector<std::pair<Injury, std::vector<InjurySignal>>> Build(const std::strin
   };
   auto force = [&] { return MakeSignal(table, o, "--force", 1.0, o.filter, 3); };
   auto moment = [&] {
-    return MakeSignal(table, o, "--moment", 1.0, o.moment_filter.empty() ? o.filter : o.moment_filter, 3);
+    return MakeSignal(table, o, "--moment", 1.0,
+                      o.moment_filter.empty() ? o.filter : o.moment_filter, 3);
   };
   Injury inj;
   inj.name = criterion;
@@ -214,7 +223,9 @@ std::vector<std::pair<Injury, std::vector<InjurySignal>>> Build(const std::strin
   };
   if (o.condyle_offset) inj.condyle_offset = *o.condyle_offset;
   if (criterion == "HIC15" || criterion == "HIC36" || criterion == "HIC") {
-    inj.window = criterion == "HIC15" ? 0.015 : criterion == "HIC36" ? 0.036 : o.window.value_or(0.036);
+    inj.window = criterion == "HIC15"   ? 0.015
+                 : criterion == "HIC36" ? 0.036
+                                        : o.window.value_or(0.036);
     add(InjuryKind::kHic, "INJURY.HIC", {acc(0)});
   } else if (criterion == "CON3MS") {
     add(InjuryKind::kContiguous3ms, "INJURY.CONTIGUOUS_3MS", {acc(0)});
@@ -229,8 +240,9 @@ std::vector<std::pair<Injury, std::vector<InjurySignal>>> Build(const std::strin
   } else if (criterion == "CTI") {
     inj.table_key = o.intercepts;
     add(InjuryKind::kCti, "INJURY.CTI", {acc(0), distance()});
-  } else if (criterion == "NIJ" || criterion == "NTE" || criterion == "NTF" || criterion == "NCE" || criterion == "NCF" ||
-             criterion == "NKM" || criterion == "NFA" || criterion == "NEA" || criterion == "NFP" || criterion == "NEP") {
+  } else if (criterion == "NIJ" || criterion == "NTE" || criterion == "NTF" || criterion == "NCE" ||
+             criterion == "NCF" || criterion == "NKM" || criterion == "NFA" || criterion == "NEA" ||
+             criterion == "NFP" || criterion == "NEP") {
     const bool nij = criterion == "NIJ" || criterion[1] == 'T' || criterion[1] == 'C';
     inj.table_key = o.intercepts;
     const std::vector<InjurySignal> in = {force(), moment()};
@@ -257,7 +269,8 @@ std::vector<std::pair<Injury, std::vector<InjurySignal>>> Build(const std::strin
     inj.time_end = o.t_end.value_or(0.0);
     inj.length = o.length.value_or(0.2);
     add(InjuryKind::kNic, "INJURY.NIC",
-        {MakeSignal(table, o, "--t1", 1.0, o.filter, 1), MakeSignal(table, o, "--head", 1.0, o.filter, 1)});
+        {MakeSignal(table, o, "--t1", 1.0, o.filter, 1),
+         MakeSignal(table, o, "--head", 1.0, o.filter, 1)});
   } else if (criterion == "PEAK") {
     inj.component = 0;
     const auto it = o.inputs.find("--signal");
@@ -291,11 +304,16 @@ int main(int argc, char** argv) {
       .Value("-o", "a file prefix", &o.output)
       .Positional("the input file", &o.file);
   for (const InputKind& k : kInputKinds) args.Value(k.option, "column names", &o.inputs[k.option]);
-  for (const auto& [option, quantity] : kUnitOptions) args.Value(option, "a unit", &o.units[option]);
+  for (const auto& [option, quantity] : kUnitOptions)
+    args.Value(option, "a unit", &o.units[option]);
   static const std::map<std::string, std::optional<double> Options::*> kNumbers = {
-      {"--window", &Options::window},   {"--chest-depth", &Options::chest_depth}, {"--scale", &Options::scale},
-      {"--deform-const", &Options::deform_const}, {"--condyle-offset", &Options::condyle_offset},
-      {"--t-end", &Options::t_end},             {"--length", &Options::length}};
+      {"--window", &Options::window},
+      {"--chest-depth", &Options::chest_depth},
+      {"--scale", &Options::scale},
+      {"--deform-const", &Options::deform_const},
+      {"--condyle-offset", &Options::condyle_offset},
+      {"--t-end", &Options::t_end},
+      {"--length", &Options::length}};
   for (const auto& [name, member] : kNumbers) args.Number(name, "a number", &(o.*member));
   if (const std::optional<int> rc = args.Parse(argc, argv)) return *rc;
 
@@ -313,21 +331,24 @@ int main(int argc, char** argv) {
     if (!args.Given(option)) {
       o.units.erase(option);
     } else if (!UnitFactorToSi(quantity, o.units[option])) {
-      return cli::UsageError(tool, std::string(option) + " '" + o.units[option] + "' is not a unit it knows (" +
-                                       KnownUnits(quantity) + ")");
+      return cli::UsageError(tool, std::string(option) + " '" + o.units[option] +
+                                       "' is not a unit it knows (" + KnownUnits(quantity) + ")");
     }
   }
   for (const auto& [name, member] : kNumbers) {
     const std::optional<double>& v = o.*member;
-    if (v && name != "--condyle-offset" && !(*v > 0)) return cli::UsageError(tool, name + " must be > 0");
+    if (v && name != "--condyle-offset" && !(*v > 0))
+      return cli::UsageError(tool, name + " must be > 0");
   }
   if (padding) {
     if (*padding < 0) return cli::UsageError(tool, "--padding needs a time >= 0 [s]");
     o.padding = *padding;
   }
-  for (const auto& [option, value] : {std::pair{"--filter", &filter}, std::pair{"--moment-filter", &moment_filter}}) {
+  for (const auto& [option, value] :
+       {std::pair{"--filter", &filter}, std::pair{"--moment-filter", &moment_filter}}) {
     if (args.Given(option) && CfcClassOf(*value) < 0) {
-      return cli::UsageError(tool, std::string(option) + " '" + *value + "': use CFC60, CFC180, CFC600, CFC1000 or NONE");
+      return cli::UsageError(tool, std::string(option) + " '" + *value +
+                                       "': use CFC60, CFC180, CFC600, CFC1000 or NONE");
     }
   }
   if (!filter.empty()) o.filter = filter;
@@ -363,8 +384,9 @@ int main(int argc, char** argv) {
         if (histories.time.empty()) histories.time = out.time;
         for (size_t c = 0; c < out.columns.size(); ++c) {
           histories.columns.push_back(out.columns[c]);
-          histories.values.push_back(out.time == histories.time ? out.histories[c]
-                                                                : Resample(out.time, out.histories[c], histories.time));
+          histories.values.push_back(out.time == histories.time
+                                         ? out.histories[c]
+                                         : Resample(out.time, out.histories[c], histories.time));
         }
         peaks.push_back(out.peak);
       }
@@ -381,8 +403,9 @@ int main(int argc, char** argv) {
     const fs::path folder = fs::path(o.output).parent_path();
     std::error_code ec;
     if (!folder.empty() && !fs::is_directory(folder, ec) && !fs::create_directories(folder, ec)) {
-      std::cerr << tool << ": cannot create the folder '" << folder.string() << "' of -o " << o.output << ": "
-                << (ec ? ec.message() : "it exists and is not a folder") << "\n";
+      std::cerr << tool << ": cannot create the folder '" << folder.string() << "' of -o "
+                << o.output << ": " << (ec ? ec.message() : "it exists and is not a folder")
+                << "\n";
       return cli::kExitFailed;
     }
     // The INJURY file first: when the PEAK files then fail, it is removed again (all or none).

@@ -16,7 +16,8 @@
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: manikin-jntpos settle.jntpos impact_usr.xml [-o out.xml] [--time T] [--control settle.control] [--allow-missing] [-I dir]...
+constexpr const char* kUsage =
+    R"(usage: manikin-jntpos settle.jntpos impact_usr.xml [-o out.xml] [--time T] [--control settle.control] [--allow-missing] [-I dir]...
 
 Writes the joint positions of one frame of a JNTPOS file (the last, or the one nearest
 --time) into the matching INITIAL.JOINT_POS elements of a user file. Only the values
@@ -53,7 +54,8 @@ int main(int argc, char** argv) {
       .Positional("the JNTPOS file", &jntpos_path)
       .Positional("the user file", &deck_path);
   if (const std::optional<int> rc = args.Parse(argc, argv)) return *rc;
-  if (jntpos_path.empty() || deck_path.empty()) return cli::UsageError(tool, "a JNTPOS file and a user file are needed");
+  if (jntpos_path.empty() || deck_path.empty())
+    return cli::UsageError(tool, "a JNTPOS file and a user file are needed");
 
   const ReadResult<std::vector<JntposFrame>> frames = ReadJntpos(jntpos_path);
   for (const std::string& w : frames.warnings()) std::cerr << w << "\n";
@@ -73,26 +75,33 @@ int main(int argc, char** argv) {
     options.control_file = control_path;
   }
   Diagnostics diag;
-  const std::optional<JntposImport> r = ImportJointPositions(deck_path, *frames.value, options, diag);
+  const std::optional<JntposImport> r =
+      ImportJointPositions(deck_path, *frames.value, options, diag);
   diag.SortAndUnique();
   cli::PrintDiagnostics(diag.items(), cli::Format::kText);
   if (!r) return cli::kExitFailed;
-  for (const std::string& j : r->missing) std::cerr << tool << ": " << deck_path << ": joint " << j << " is not in " << jntpos_path << "\n";
-  for (const std::string& j : r->dof_differs) std::cerr << tool << ": " << deck_path << ": " << j << "\n";
+  for (const std::string& j : r->missing)
+    std::cerr << tool << ": " << deck_path << ": joint " << j << " is not in " << jntpos_path
+              << "\n";
+  for (const std::string& j : r->dof_differs)
+    std::cerr << tool << ": " << deck_path << ": " << j << "\n";
   for (const std::string& w : r->outside_range) std::cerr << tool << ": warning: " << w << "\n";
   for (const std::string& s : r->control_missing) {
-    std::cerr << tool << ": " << deck_path << ": SIGNAL.CONSTANT " << s << " is not in " << control_path << "\n";
+    std::cerr << tool << ": " << deck_path << ": SIGNAL.CONSTANT " << s << " is not in "
+              << control_path << "\n";
   }
   for (const std::string& s : r->control_unused) {
-    std::cerr << tool << ": " << control_path << ": signal " << s << " has no SIGNAL.CONSTANT in " << deck_path << "\n";
+    std::cerr << tool << ": " << control_path << ": signal " << s << " has no SIGNAL.CONSTANT in "
+              << deck_path << "\n";
   }
-  const bool mismatch = !r->missing.empty() || !r->dof_differs.empty() || !r->control_missing.empty() ||
-                        !r->control_unused.empty();
+  const bool mismatch = !r->missing.empty() || !r->dof_differs.empty() ||
+                        !r->control_missing.empty() || !r->control_unused.empty();
   if (mismatch && !allow_missing) {
-    std::cerr << tool << ": nothing written: " << r->missing.size() << " joint(s) missing, " << r->dof_differs.size()
-              << " differing";
+    std::cerr << tool << ": nothing written: " << r->missing.size() << " joint(s) missing, "
+              << r->dof_differs.size() << " differing";
     if (!control_path.empty()) {
-      std::cerr << ", " << r->control_missing.size() + r->control_unused.size() << " control signal(s) unmatched";
+      std::cerr << ", " << r->control_missing.size() + r->control_unused.size()
+                << " control signal(s) unmatched";
     }
     std::cerr << " (is the file from another model? --allow-missing writes the others)\n";
     return cli::kExitFailed;
@@ -102,11 +111,12 @@ int main(int argc, char** argv) {
     std::cerr << tool << ": " << err << "\n";
     return cli::kExitFailed;
   }
-  std::cout << tool << ": frame t = " << FormatRoundTrip(r->frame_time) << " s of " << jntpos_path << ": " << r->updated
-            << " INITIAL.JOINT_POS written to " << target << "; " << r->not_positioned.size()
-            << " joints of the frame have no INITIAL.JOINT_POS there";
+  std::cout << tool << ": frame t = " << FormatRoundTrip(r->frame_time) << " s of " << jntpos_path
+            << ": " << r->updated << " INITIAL.JOINT_POS written to " << target << "; "
+            << r->not_positioned.size() << " joints of the frame have no INITIAL.JOINT_POS there";
   if (!control_path.empty()) {
-    std::cout << "; " << r->control_updated << " SIGNAL.CONSTANT from t = " << FormatRoundTrip(r->control_time) << " s of "
+    std::cout << "; " << r->control_updated
+              << " SIGNAL.CONSTANT from t = " << FormatRoundTrip(r->control_time) << " s of "
               << control_path;
   }
   std::cout << "\n";

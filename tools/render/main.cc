@@ -117,14 +117,18 @@ int main(int argc, char** argv) {
   if (const std::optional<int> rc = args.Parse(argc, argv)) return *rc;
   title_given = args.Given("--title");
   try {
-    if (!camera.empty() && !views.empty()) return cli::UsageError(tool, "--camera and --views both given; use one");
+    if (!camera.empty() && !views.empty())
+      return cli::UsageError(tool, "--camera and --views both given; use one");
     if (args.Given("--camera") || args.Given("--views")) {
       const std::string& list_text = camera.empty() ? views : camera;
       o.views.clear();
       std::stringstream list(list_text);
       for (std::string item; std::getline(list, item, ',');) o.views.push_back(ParseViewSpec(item));
-      if (o.views.empty()) return cli::UsageError(tool, std::string(camera.empty() ? "--views" : "--camera") + " needs a view");
-      if (!camera.empty() && o.views.size() != 1) return cli::UsageError(tool, "--camera takes one view; use --views");
+      if (o.views.empty())
+        return cli::UsageError(
+            tool, std::string(camera.empty() ? "--views" : "--camera") + " needs a view");
+      if (!camera.empty() && o.views.size() != 1)
+        return cli::UsageError(tool, "--camera takes one view; use --views");
     }
   } catch (const std::invalid_argument& e) {
     return cli::UsageError(tool, e.what());
@@ -133,7 +137,8 @@ int main(int argc, char** argv) {
     return cli::UsageError(tool, "--size '" + size + "' is not WxH with 16..8192 each");
   }
   for (const auto& [option, value] : {std::pair{"--fps", fps}, std::pair{"--video-rate", rate}}) {
-    if (value && !(*value > 0)) return cli::UsageError(tool, std::string(option) + " needs a number > 0");
+    if (value && !(*value > 0))
+      return cli::UsageError(tool, std::string(option) + " needs a number > 0");
   }
   for (const auto& [option, value] : {std::pair{"--every", every_n}, std::pair{"--jobs", jobs}}) {
     if (value && (*value < 1 || *value != std::floor(*value) || *value > 1e6)) {
@@ -143,17 +148,25 @@ int main(int argc, char** argv) {
   if (every_n) every = static_cast<int>(*every_n);
   if (jobs) o.jobs = static_cast<int>(*jobs);
   if (rate) video_rate = *rate;
-  if (colour == "system") o.colour_by = ColourBy::kSystem;
-  else if (colour == "body") o.colour_by = ColourBy::kBody;
-  else if (colour == "surface") o.colour_by = ColourBy::kSurface;
-  else if (colour == "group") o.colour_by = ColourBy::kGroup;
-  else if (args.Given("--colour")) return cli::UsageError(tool, "--colour '" + colour + "': use system, body, surface or group");
-  if (args.Given("--video") && video.empty()) return cli::UsageError(tool, "--video needs a file name");
-  if (video.find('\'') != std::string::npos) return cli::UsageError(tool, "--video: a file name without quotes, please");
+  if (colour == "system")
+    o.colour_by = ColourBy::kSystem;
+  else if (colour == "body")
+    o.colour_by = ColourBy::kBody;
+  else if (colour == "surface")
+    o.colour_by = ColourBy::kSurface;
+  else if (colour == "group")
+    o.colour_by = ColourBy::kGroup;
+  else if (args.Given("--colour"))
+    return cli::UsageError(tool, "--colour '" + colour + "': use system, body, surface or group");
+  if (args.Given("--video") && video.empty())
+    return cli::UsageError(tool, "--video needs a file name");
+  if (video.find('\'') != std::string::npos)
+    return cli::UsageError(tool, "--video: a file name without quotes, please");
   for (const std::string& spec : meshes) {
     if (spec.empty()) return cli::UsageError(tool, "--mesh needs a file");
     const size_t at = spec.rfind('@');
-    o.meshes.push_back({spec.substr(0, at), at == std::string::npos ? "" : spec.substr(at + 1), 1.0f});
+    o.meshes.push_back(
+        {spec.substr(0, at), at == std::string::npos ? "" : spec.substr(at + 1), 1.0f});
   }
   if (args.Given("--mesh-unit") && mesh_unit != "m" && mesh_unit != "mm") {
     return cli::UsageError(tool, "--mesh-unit '" + mesh_unit + "': use m or mm");
@@ -169,10 +182,12 @@ int main(int argc, char** argv) {
     std::vector<std::string> found;
     for (const auto& e : fs::directory_iterator(input)) {
       const std::string n = e.path().filename().string();
-      if (n.size() > 7 && n.compare(n.size() - 7, 7, ".kin.h5") == 0) found.push_back(e.path().string());
+      if (n.size() > 7 && n.compare(n.size() - 7, 7, ".kin.h5") == 0)
+        found.push_back(e.path().string());
     }
     if (found.size() != 1) {
-      std::cerr << tool << ": " << input << ": " << (found.empty() ? "no" : std::to_string(found.size()))
+      std::cerr << tool << ": " << input << ": "
+                << (found.empty() ? "no" : std::to_string(found.size()))
                 << " kinematics files (*.kin.h5) in the directory; give the file\n";
       return cli::kExitFailed;
     }
@@ -196,11 +211,14 @@ int main(int argc, char** argv) {
     const bool encode = !video.empty() && HaveFfmpeg();
     if (!video.empty()) {
       if (!encode) {
-        std::cerr << tool << ": ffmpeg is not installed: writing the frames only, no video (" << video << ")\n";
+        std::cerr << tool << ": ffmpeg is not installed: writing the frames only, no video ("
+                  << video << ")\n";
       } else {
         std::ostringstream cmd;
-        cmd << "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " << o.width << "x" << o.height << " -r "
-            << video_rate << " -i - -c:v libx264 -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" << video << "'";
+        cmd << "ffmpeg -loglevel error -y -f rawvideo -pix_fmt rgb24 -s " << o.width << "x"
+            << o.height << " -r " << video_rate
+            << " -i - -c:v libx264 -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" << video
+            << "'";
         // An encoder that dies must not kill us with SIGPIPE: the write fails instead.
         std::signal(SIGPIPE, SIG_IGN);
         encoder = popen(cmd.str().c_str(), "w");
@@ -215,8 +233,8 @@ int main(int argc, char** argv) {
       if (quiet) return;
       if (tty) {
         const int width = 30, filled = width * done / total;
-        std::cerr << "\r[" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done << "/" << total
-                  << " frames" << std::flush;
+        std::cerr << "\r[" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
+                  << done << "/" << total << " frames" << std::flush;
       } else if (done == total || done % std::max(1, total / 10) == 0) {
         std::cerr << tool << ": " << done << "/" << total << " frames\n";
       }
@@ -227,15 +245,17 @@ int main(int argc, char** argv) {
       const int status = pclose(encoder);
       encoder = nullptr;
       if (status != 0) {
-        std::cerr << tool << ": ffmpeg failed (status " << status << "); the frames are in " << out_dir << "\n";
+        std::cerr << tool << ": ffmpeg failed (status " << status << "); the frames are in "
+                  << out_dir << "\n";
         return cli::kExitFailed;
       }
     }
     char rate[64];
-    std::snprintf(rate, sizeof rate, "%.1f", r.wall_seconds > 0 ? r.files.size() / r.wall_seconds : 0.0);
-    std::cout << tool << ": " << r.files.size() << " frames of " << o.width << "x" << o.height << " in " << out_dir
-              << "/ (manifest.csv), " << rate << " frames/s" << (encode ? ", video " + video : "")
-              << "\n";
+    std::snprintf(rate, sizeof rate, "%.1f",
+                  r.wall_seconds > 0 ? r.files.size() / r.wall_seconds : 0.0);
+    std::cout << tool << ": " << r.files.size() << " frames of " << o.width << "x" << o.height
+              << " in " << out_dir << "/ (manifest.csv), " << rate << " frames/s"
+              << (encode ? ", video " + video : "") << "\n";
   } catch (const std::exception& e) {
     if (encoder) pclose(encoder);
     if (!video.empty()) {

@@ -43,7 +43,9 @@ Exit status: 0 written; 1 bad input or a scaled deck that fails the checks (noth
 written); 2 bad command line.
 )";
 
-std::string FileName(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+std::string FileName(const std::string& path) {
+  return std::filesystem::path(path).filename().string();
+}
 
 }  // namespace
 
@@ -74,8 +76,8 @@ int main(int argc, char** argv) {
   if (dimensions) {
     std::cout << "| # | key | dimension | unit | how it is measured |\n|---|---|---|---|---|\n";
     for (const scale::DimensionDef& d : scale::Dimensions()) {
-      std::cout << "| " << d.number << " | `" << d.key << "` | " << d.name << " | " << scale::DimensionUnit(d) << " | "
-                << d.definition << " |\n";
+      std::cout << "| " << d.number << " | `" << d.key << "` | " << d.name << " | "
+                << scale::DimensionUnit(d) << " | " << d.definition << " |\n";
     }
     return cli::kExitOk;
   }
@@ -85,9 +87,11 @@ int main(int argc, char** argv) {
   if (par_path.empty()) return cli::UsageError(tool, "a parameter model (.par) is needed");
   if (prefix.empty()) return cli::UsageError(tool, "-o PREFIX is needed");
   const int targets = !anthropometry.empty() + !factors.empty() + regression;
-  if (targets != 1) return cli::UsageError(tool, "give exactly one of --anthropometry, --factors, --regression");
+  if (targets != 1)
+    return cli::UsageError(tool, "give exactly one of --anthropometry, --factors, --regression");
   if (regression && (sex.empty() || !stature || !weight)) {
-    return cli::UsageError(tool, "--regression needs --sex M|F, --stature S [m] and --weight W [kg]");
+    return cli::UsageError(tool,
+                           "--regression needs --sex M|F, --stature S [m] and --weight W [kg]");
   }
   if (!regression && (!sex.empty() || stature || weight || age)) {
     return cli::UsageError(tool, "--sex, --stature, --weight and --age belong to --regression");
@@ -103,9 +107,12 @@ int main(int argc, char** argv) {
   const std::optional<scale::ParModel> par = scale::ReadParModel(par_path, diag);
   if (!par) return finish(cli::kExitFailed);
   std::optional<scale::Target> target;
-  if (!anthropometry.empty()) target = scale::ReadTargetFile(anthropometry, diag);
-  else if (!factors.empty()) target = scale::ReadFactorFile(factors, diag);
-  else target = scale::RegressionTarget({sex, *stature, *weight, age}, diag);
+  if (!anthropometry.empty())
+    target = scale::ReadTargetFile(anthropometry, diag);
+  else if (!factors.empty())
+    target = scale::ReadFactorFile(factors, diag);
+  else
+    target = scale::RegressionTarget({sex, *stature, *weight, age}, diag);
   if (!target || !scale::FillTarget(*par, *target, diag)) return finish(cli::kExitFailed);
   if (!name.empty()) target->model_name = name;
   if (modulus) target->modulus_ratio = *modulus;
@@ -138,7 +145,8 @@ int main(int argc, char** argv) {
     ro.resolve_includes = false;
     const Deck sc = ReadDeck(scenario, ro, diag);
     if (diag.HasErrors()) return finish(cli::kExitFailed);
-    std::optional<Document> doc = scale::ScaleScenario(*r, r->reference_inc, sc, FileName(prefix) + "_inc.xml", diag);
+    std::optional<Document> doc =
+        scale::ScaleScenario(*r, r->reference_inc, sc, FileName(prefix) + "_inc.xml", diag);
     if (!doc) return finish(cli::kExitFailed);
     doc->path = prefix + "_" + FileName(scenario);
     files.emplace_back(doc->path, WriteDocumentToString(*doc));

@@ -17,7 +17,8 @@
 
 namespace {
 
-constexpr const char* kUsage = R"(usage: manikin-sim deck.xml [-o run_dir] [--end T] [--quiet] [-I dir]...
+constexpr const char* kUsage =
+    R"(usage: manikin-sim deck.xml [-o run_dir] [--end T] [--quiet] [-I dir]...
 
 Checks, compiles and runs a Manikin/MADYMO-XML deck. Writes the deck's time
 histories (<name>.<family>.csv), the joint positions (<name>.jntpos), the
@@ -58,7 +59,8 @@ int main(int argc, char** argv) {
       .Positional("the deck", &deck);
   if (const std::optional<int> rc = args.Parse(argc, argv)) return *rc;
   if (end_time && (!(*end_time >= 0) || *end_time > 1e6)) {
-    return cli::UsageError(tool, "--end '" + FormatRoundTrip(*end_time) + "' is not a time in seconds (0 to 1e6)");
+    return cli::UsageError(
+        tool, "--end '" + FormatRoundTrip(*end_time) + "' is not a time in seconds (0 to 1e6)");
   }
   if (deck.empty()) return cli::UsageError(tool, "no deck given");
 
@@ -67,8 +69,8 @@ int main(int argc, char** argv) {
     const std::optional<sim::Model> model = sim::CompileDeckFile(deck, options, diag);
     cli::PrintDiagnostics(diag.items(), cli::Format::kText);
     if (!model) {
-      std::cerr << deck << ": " << diag.error_count() << " error" << (diag.error_count() == 1 ? "" : "s")
-                << " - not run\n";
+      std::cerr << deck << ": " << diag.error_count() << " error"
+                << (diag.error_count() == 1 ? "" : "s") << " - not run\n";
       return cli::kExitFailed;
     }
     if (model->time_end <= model->time_start && !end_time) {
@@ -87,7 +89,8 @@ int main(int argc, char** argv) {
     const bool tty = isatty(STDERR_FILENO);
     if (!quiet) {
       // The decile lives in the closure: the callback runs after this block has closed.
-      run.progress = [tty, last_decile = 0](double t, double t_end, long steps, double wall) mutable {
+      run.progress = [tty, last_decile = 0](double t, double t_end, long steps,
+                                            double wall) mutable {
         const double span = t_end > 0 ? t_end : 1.0;
         const double frac = std::min(1.0, std::max(0.0, t / span));
         const double rate = wall > 0 ? steps / wall : 0.0;
@@ -98,13 +101,14 @@ int main(int argc, char** argv) {
                        std::string(filled, '#').c_str(), t, rate, eta);
         } else if (static_cast<int>(frac * 10) > last_decile) {
           last_decile = static_cast<int>(frac * 10);
-          std::fprintf(stderr, "progress: t = %.4f s (%d %%), %.0f steps/s, ETA %.0f s\n", t, last_decile * 10, rate,
-                       eta);
+          std::fprintf(stderr, "progress: t = %.4f s (%d %%), %.0f steps/s, ETA %.0f s\n", t,
+                       last_decile * 10, rate, eta);
         }
       };
     }
     std::ostringstream sink;
-    const sim::RunSummary summary = sim::RunSimulation(*model, run, quiet ? static_cast<std::ostream&>(sink) : std::cout);
+    const sim::RunSummary summary =
+        sim::RunSimulation(*model, run, quiet ? static_cast<std::ostream&>(sink) : std::cout);
     if (!quiet && tty) std::fprintf(stderr, "\n");
     // The run's own warnings (a contact that starts too deep, the energy balance off).
     cli::PrintDiagnostics(summary.warnings, cli::Format::kText);

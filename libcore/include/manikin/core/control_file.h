@@ -22,11 +22,12 @@
 namespace manikin {
 
 struct ControlFrame {
-  double time = 0;                                       // [s]
-  std::vector<std::pair<std::string, double>> signals;   // full path -> value, each path once
+  double time = 0;                                      // [s]
+  std::vector<std::pair<std::string, double>> signals;  // full path -> value, each path once
 };
 
 ReadResult<std::vector<ControlFrame>> ReadControlFile(const std::string& path);
-ReadResult<std::vector<ControlFrame>> ReadControlText(std::string_view text, const std::string& file_name);
+ReadResult<std::vector<ControlFrame>> ReadControlText(std::string_view text,
+                                                      const std::string& file_name);
 
 }  // namespace manikin

@@ -56,7 +56,7 @@ struct Node {
 };
 
 struct Document {
-  std::string path;   // as opened (relative paths stay relative, for readable diagnostics)
+  std::string path;  // as opened (relative paths stay relative, for readable diagnostics)
   Node node{NodeKind::kDocument};
   bool parsed = false;  // false when the file could not be read or is not well formed
 

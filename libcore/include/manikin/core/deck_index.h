@@ -38,10 +38,10 @@ constexpr ElementIndex kNoElement = -1;
 
 struct IndexedElement {
   const Node* node = nullptr;
-  int document = 0;                  // which file it was written in
-  ElementIndex parent = kNoElement;  // logical container
-  ElementIndex system = kNoElement;  // enclosing SYSTEM.* (or kNoElement at the top)
-  const ElementSpec* spec = nullptr; // nullptr for elements not in the schema
+  int document = 0;                   // which file it was written in
+  ElementIndex parent = kNoElement;   // logical container
+  ElementIndex system = kNoElement;   // enclosing SYSTEM.* (or kNoElement at the top)
+  const ElementSpec* spec = nullptr;  // nullptr for elements not in the schema
   std::vector<ElementIndex> children;
 };
 
@@ -114,8 +114,10 @@ class DeckIndex {
            Diagnostics& diag);
   void RegisterNames(Diagnostics& diag);
   ElementIndex DefineScope(ElementIndex e) const;
-  const DefineEntry* FindDefine(ElementIndex from, std::string_view name, ElementIndex* scope) const;
-  std::vector<ElementIndex> Lookup(ElementIndex container, std::string_view name, uint32_t classes) const;
+  const DefineEntry* FindDefine(ElementIndex from, std::string_view name,
+                                ElementIndex* scope) const;
+  std::vector<ElementIndex> Lookup(ElementIndex container, std::string_view name,
+                                   uint32_t classes) const;
   std::vector<std::string> NamesIn(ElementIndex container, uint32_t classes) const;
   bool HoldsUnreadInclude(ElementIndex container) const;
   // " (there is ... in system 'S': write '/S/name')" for a plain name found elsewhere.

@@ -32,7 +32,7 @@ Deck ReadDeck(const std::string& path, const ReadOptions& options, Diagnostics& 
 
 // Reads a deck from memory as if it were the file `path` (includes are resolved relative
 // to the directory of `path` on disk). Used by tests and by tools that filter text.
-Deck ReadDeckFromText(std::string_view text, const std::string& path,
-                      const ReadOptions& options, Diagnostics& diag);
+Deck ReadDeckFromText(std::string_view text, const std::string& path, const ReadOptions& options,
+                      Diagnostics& diag);
 
 }  // namespace manikin

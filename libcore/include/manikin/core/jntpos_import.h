@@ -25,12 +25,13 @@ struct JntposImportOptions {
 };
 
 struct JntposImport {
-  std::string text;                      // the patched user file
-  double frame_time = 0.0;               // [s] of the frame imported
-  int updated = 0;                       // INITIAL.JOINT_POS elements written
+  std::string text;         // the patched user file
+  double frame_time = 0.0;  // [s] of the frame imported
+  int updated = 0;          // INITIAL.JOINT_POS elements written
   // Mismatches (each makes manikin-jntpos exit 1 unless --allow-missing):
-  std::vector<std::string> missing;      // INITIAL.JOINT_POS joints the frame does not have
-  std::vector<std::string> dof_differs;  // joints whose degrees of freedom differ (the joint's type changed)
+  std::vector<std::string> missing;  // INITIAL.JOINT_POS joints the frame does not have
+  std::vector<std::string>
+      dof_differs;  // joints whose degrees of freedom differ (the joint's type changed)
   // For the report only: joints of the frame without an INITIAL.JOINT_POS in the file (the
   // frame lists every joint; the user file holds the positioning joints).
   std::vector<std::string> not_positioned;
@@ -52,7 +53,9 @@ struct JntposImport {
 // like the others) where it is not. Problems with the files (unreadable deck, no frames,
 // an attribute the patcher cannot find on its line) are errors in `diag`, with the file and
 // line; the result is then empty.
-std::optional<JntposImport> ImportJointPositions(const std::string& deck_path, const std::vector<JntposFrame>& frames,
-                                                 const JntposImportOptions& options, Diagnostics& diag);
+std::optional<JntposImport> ImportJointPositions(const std::string& deck_path,
+                                                 const std::vector<JntposFrame>& frames,
+                                                 const JntposImportOptions& options,
+                                                 Diagnostics& diag);
 
 }  // namespace manikin

@@ -68,7 +68,7 @@ struct KinematicsNodeSet {
 // A named group of surfaces (the deck's GROUP_MB, the contact groups): the renderer can
 // colour by them. Members are surface names as in the ellipsoid, plane and cylinder lists.
 struct KinematicsSurfaceGroup {
-  std::string name;                  // e.g. "/Ped/Head_gmb"
+  std::string name;  // e.g. "/Ped/Head_gmb"
   std::vector<std::string> surfaces;
 };
 

@@ -32,7 +32,8 @@ inline Eigen::Matrix3d SuccessiveRotation(const std::array<Axis, 3>& axes,
 // The successive angles (r1, r2, r3) of R for a sequence of three different axes
 // (Tait-Bryan: xyz, xzy, yxz, yzx, zxy, zyx), with r2 in [-pi/2, pi/2]. At the
 // singularity |r2| = pi/2 the split between r1 and r3 is arbitrary; r3 is set to 0.
-inline std::array<double, 3> SuccessiveAngles(const Eigen::Matrix3d& R, const std::array<Axis, 3>& axes) {
+inline std::array<double, 3> SuccessiveAngles(const Eigen::Matrix3d& R,
+                                              const std::array<Axis, 3>& axes) {
   const int i = axes[0], j = axes[1], k = axes[2];
   // Sign of the permutation (i, j, k): +1 for cyclic (xyz, yzx, zxy).
   const double e = ((j - i + 3) % 3 == 1) ? 1.0 : -1.0;
@@ -61,7 +62,8 @@ inline Eigen::Quaterniond QuaternionFromRotationVector(const Eigen::Vector3d& ph
   const double angle = phi.norm();
   if (angle < 1e-12) {
     // Second-order series keeps the map smooth at zero.
-    return Eigen::Quaterniond(1.0 - angle * angle / 8.0, 0.5 * phi.x(), 0.5 * phi.y(), 0.5 * phi.z())
+    return Eigen::Quaterniond(1.0 - angle * angle / 8.0, 0.5 * phi.x(), 0.5 * phi.y(),
+                              0.5 * phi.z())
         .normalized();
   }
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle, phi / angle));

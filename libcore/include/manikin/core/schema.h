@@ -16,16 +16,16 @@
 namespace manikin {
 
 enum class ValueType {
-  kString,   // free text
-  kInteger,  // an integer (expressions allowed when they evaluate to a whole number)
-  kReal,     // one number or expression
-  kReals,    // exactly `count` numbers or expressions
-  kRealList, // one or more numbers or expressions
-  kEnum,     // one of `choices`
-  kRef,      // a reference to one element of the classes in `refs`
-  kRefList,  // white-space separated references (or ALL when allow_all)
-  kFile,     // a file path, relative to the file it is written in
-  kLogic,    // a logic expression of switches: IDs or names with AND, OR, NOT, ( )
+  kString,    // free text
+  kInteger,   // an integer (expressions allowed when they evaluate to a whole number)
+  kReal,      // one number or expression
+  kReals,     // exactly `count` numbers or expressions
+  kRealList,  // one or more numbers or expressions
+  kEnum,      // one of `choices`
+  kRef,       // a reference to one element of the classes in `refs`
+  kRefList,   // white-space separated references (or ALL when allow_all)
+  kFile,      // a file path, relative to the file it is written in
+  kLogic,     // a logic expression of switches: IDs or names with AND, OR, NOT, ( )
 };
 
 // What an element can be referred to as. A reference attribute lists the classes it
@@ -35,22 +35,22 @@ enum RefClass : uint32_t {
   kRefSystem = 1u << 0,
   kRefBody = 1u << 1,
   kRefJoint = 1u << 2,
-  kRefSurface = 1u << 3,      // SURFACE.ELLIPSOID / .PLANE / .CYLINDER
+  kRefSurface = 1u << 3,  // SURFACE.ELLIPSOID / .PLANE / .CYLINDER
   kRefGroupMb = 1u << 4,
   kRefGroupFe = 1u << 5,
   kRefCharLoad = 1u << 6,     // CHARACTERISTIC.LOAD (and .ENCRYPTED)
   kRefCharContact = 1u << 7,  // CHARACTERISTIC.CONTACT (and .ENCRYPTED)
   kRefFunction = 1u << 8,     // FUNCTION.XY (and .ENCRYPTED)
   kRefOrientation = 1u << 9,
-  kRefCrdsys = 1u << 10,      // CRDSYS_OBJECT.MB / .REF
-  kRefPoint = 1u << 11,       // POINT_OBJECT.MB / .REF
+  kRefCrdsys = 1u << 10,  // CRDSYS_OBJECT.MB / .REF
+  kRefPoint = 1u << 11,   // POINT_OBJECT.MB / .REF
   kRefRestraint = 1u << 12,
   kRefContact = 1u << 13,
   kRefSwitch = 1u << 14,
   kRefSensor = 1u << 15,
   kRefOutputBody = 1u << 16,
   kRefOutputBodyRel = 1u << 17,
-  kRefOutputJoint = 1u << 18,   // OUTPUT_JOINT_CONSTRAINT
+  kRefOutputJoint = 1u << 18,  // OUTPUT_JOINT_CONSTRAINT
   kRefOutputContact = 1u << 19,
   kRefOutputRestraint = 1u << 20,
   kRefOutputSensor = 1u << 21,
@@ -90,21 +90,37 @@ struct Range {
 struct AttributeSpec {
   std::string_view name;
   ValueType type = ValueType::kString;
-  int count = 1;               // values for kReals
-  std::string_view unit;       // SI unit, "" when dimensionless or not a number
+  int count = 1;          // values for kReals
+  std::string_view unit;  // SI unit, "" when dimensionless or not a number
   std::string_view default_value;
-  Range range;                 // for numbers (applies to every component)
+  Range range;  // for numbers (applies to every component)
   bool required = false;
-  std::string_view choices;    // for kEnum: "EULER|RUNGE_KUTTA"
-  uint32_t refs = kRefNone;    // for kRef / kRefList
-  bool allow_all = false;      // kRefList accepts the keyword ALL
+  std::string_view choices;  // for kEnum: "EULER|RUNGE_KUTTA"
+  uint32_t refs = kRefNone;  // for kRef / kRefList
+  bool allow_all = false;    // kRefList accepts the keyword ALL
   std::string_view meaning;
 
   // Modifiers, so that the table reads as one line per attribute.
-  AttributeSpec Required() const { AttributeSpec a = *this; a.required = true; return a; }
-  AttributeSpec Default(std::string_view d) const { AttributeSpec a = *this; a.default_value = d; return a; }
-  AttributeSpec In(Range r) const { AttributeSpec a = *this; a.range = r; return a; }
-  AttributeSpec All() const { AttributeSpec a = *this; a.allow_all = true; return a; }
+  AttributeSpec Required() const {
+    AttributeSpec a = *this;
+    a.required = true;
+    return a;
+  }
+  AttributeSpec Default(std::string_view d) const {
+    AttributeSpec a = *this;
+    a.default_value = d;
+    return a;
+  }
+  AttributeSpec In(Range r) const {
+    AttributeSpec a = *this;
+    a.range = r;
+    return a;
+  }
+  AttributeSpec All() const {
+    AttributeSpec a = *this;
+    a.allow_all = true;
+    return a;
+  }
 };
 
 // What an element holds besides attributes.
@@ -147,9 +163,9 @@ const JointTypeInfo* FindJointType(std::string_view element);
 
 // Columns of the CDATA tables: the table type and the kind of each column.
 struct TableSpec {
-  std::string_view type;            // XY_PAIR, COORDINATE.CARTESIAN, ELEMENT.TRIAD3, ...
-  std::vector<bool> integer_column; // true where the column holds integers (IDs, nodes)
-  std::string_view header;          // the canonical header, e.g. "XI YI"
+  std::string_view type;             // XY_PAIR, COORDINATE.CARTESIAN, ELEMENT.TRIAD3, ...
+  std::vector<bool> integer_column;  // true where the column holds integers (IDs, nodes)
+  std::string_view header;           // the canonical header, e.g. "XI YI"
 };
 const TableSpec* FindTableSpec(std::string_view type);
 

@@ -45,9 +45,9 @@ int SegmentsFor(int image_height);
 // One surface to draw: which mesh, fixed to which body (-1: the reference space), its pose
 // on that body, its colour.
 struct SceneItem {
-  std::string name;    // the surface's full name, e.g. "/Ped/Head_ell"
-  int body = -1;       // index into KinematicsGeometry::bodies
-  int mesh = -1;       // index into SceneGeometry::meshes
+  std::string name;  // the surface's full name, e.g. "/Ped/Head_ell"
+  int body = -1;     // index into KinematicsGeometry::bodies
+  int mesh = -1;     // index into SceneGeometry::meshes
   Eigen::Isometry3f X_BS = Eigen::Isometry3f::Identity();  // surface frame in the body frame
   Colour colour;
   bool two_sided = false;  // planes: lit from both sides
@@ -79,7 +79,8 @@ struct SceneGeometry {
 // Tessellates every ellipsoid (any DEGREE), plane and cylinder of `geometry`, and takes the
 // triangles of its node sets. Throws std::invalid_argument naming the surface when its
 // dimensions are not positive and finite.
-SceneGeometry BuildSceneGeometry(const KinematicsGeometry& geometry, const SceneOptions& options = {});
+SceneGeometry BuildSceneGeometry(const KinematicsGeometry& geometry,
+                                 const SceneOptions& options = {});
 
 // A triangle mesh from a file assimp reads (OBJ, STL, glTF, PLY, ...), its coordinates
 // multiplied by `scale` (0.001 for a file in mm), with smooth normals where the file has
@@ -93,9 +94,9 @@ void AddMesh(SceneGeometry& geometry, const std::string& name, int body, Mesh me
 
 // A mesh placed in the world for one frame.
 struct PlacedItem {
-  int item = -1;                                             // index into SceneGeometry::items
-  Eigen::Isometry3f X_WS = Eigen::Isometry3f::Identity();   // surface frame in the world
-  Eigen::AlignedBox3f bounds;                                // of its mesh in the world
+  int item = -1;                                           // index into SceneGeometry::items
+  Eigen::Isometry3f X_WS = Eigen::Isometry3f::Identity();  // surface frame in the world
+  Eigen::AlignedBox3f bounds;                              // of its mesh in the world
 };
 
 // One frame: every item placed, the deforming surfaces' world meshes, the world bounds.
@@ -104,7 +105,7 @@ struct Scene {
   std::vector<PlacedItem> placed;
   std::vector<Mesh> node_meshes;  // one per SceneGeometry::node_surfaces, in world coordinates
   std::vector<std::vector<Eigen::Vector3f>> node_lines;  // one per SceneGeometry::node_lines
-  Eigen::AlignedBox3f bounds;         // of everything drawn
+  Eigen::AlignedBox3f bounds;                            // of everything drawn
   Eigen::AlignedBox3f moving_bounds;  // of the surfaces on bodies (what cameras frame)
 };
 
@@ -113,7 +114,8 @@ struct Scene {
 Scene PoseScene(const SceneGeometry& geometry, const KinematicsFrame& frame);
 
 // Both steps at once (tests, single frames).
-Scene BuildScene(const KinematicsGeometry& geometry, const KinematicsFrame& frame, const SceneOptions& options = {});
+Scene BuildScene(const KinematicsGeometry& geometry, const KinematicsFrame& frame,
+                 const SceneOptions& options = {});
 
 // A mesh's vertices in world coordinates.
 Eigen::AlignedBox3f WorldBounds(const Mesh& mesh, const Eigen::Isometry3f& X_WS);
@@ -133,7 +135,7 @@ struct Camera {
   float fov_y_degrees = 30.0f;
   float near_plane = 0.05f, far_plane = 100.0f;  // [m]
 
-  Eigen::Matrix4f ViewMatrix() const;                     // world -> camera (OpenGL convention)
+  Eigen::Matrix4f ViewMatrix() const;                    // world -> camera (OpenGL convention)
   Eigen::Matrix4f ProjectionMatrix(float aspect) const;  // camera -> clip
 };
 

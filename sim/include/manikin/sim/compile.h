@@ -18,7 +18,8 @@ std::optional<Model> CompileDeck(const DeckIndex& index, Diagnostics& diag);
 // Reads, checks and compiles a deck file: nullopt when the deck has errors (all of them
 // in `diag`, sorted by file and line), else the model and any warnings. The stability
 // check of the elements against the time step runs as part of it.
-std::optional<Model> CompileDeckFile(const std::string& path, const ReadOptions& options, Diagnostics& diag);
+std::optional<Model> CompileDeckFile(const std::string& path, const ReadOptions& options,
+                                     Diagnostics& diag);
 
 // Warns (with the element's file and line) about every restraint component whose stiffness
 // or damping is beyond the stability limit of the time step for the effective mass it acts

@@ -29,7 +29,8 @@ struct CriterionResult {
 // over the samples, so every candidate interval is evaluated (brute force, O(n window/dt)).
 // Intervals whose mean acceleration is not positive do not count. Needs at least two
 // samples and window > 0.
-CriterionResult CalcHic(std::span<const double> time, std::span<const double> acceleration_g, double window);
+CriterionResult CalcHic(std::span<const double> time, std::span<const double> acceleration_g,
+                        double window);
 
 // The 3 ms criteria (ECE R94, FMVSS 208 chest acceleration), on a uniform sample grid
 // where each sample stands for one interval dt (sample and hold), so that m = round(0.003 /
@@ -41,8 +42,10 @@ CriterionResult CalcHic(std::span<const double> time, std::span<const double> ac
 //               largest sample; t1 = t2 = the time of that sample.
 // contiguous <= cumulative always. Needs a uniform grid (spacing equal within 1e-6 of dt)
 // and at least m samples (and two).
-CriterionResult CalcContiguous3ms(std::span<const double> time, std::span<const double> value, double duration = 0.003);
-CriterionResult CalcCumulative3ms(std::span<const double> time, std::span<const double> value, double duration = 0.003);
+CriterionResult CalcContiguous3ms(std::span<const double> time, std::span<const double> value,
+                                  double duration = 0.003);
+CriterionResult CalcCumulative3ms(std::span<const double> time, std::span<const double> value,
+                                  double duration = 0.003);
 
 // Viscous criterion (Lau & Viano 1986; ECE R94 Annex 3 / R95 Annex 4 differentiation):
 //   V(t) = [8 (D(t+dt) - D(t-dt)) - (D(t+2dt) - D(t-2dt))] / (12 dt)
@@ -52,15 +55,17 @@ CriterionResult CalcCumulative3ms(std::span<const double> time, std::span<const 
 // centred difference and are left out. ECE R95 (ES-2 dummy): scale 1.0, constant 0.140 m;
 // the human models use scale 1.0 and their own chest depth (INJURY.VC CHEST_DEPTH).
 // With `history`, VC(t) at every sample (0 at the four end samples).
-CriterionResult CalcViscousCriterion(std::span<const double> time, std::span<const double> deflection, double scale,
-                                     double deformation_constant, std::vector<double>* history = nullptr);
+CriterionResult CalcViscousCriterion(std::span<const double> time,
+                                     std::span<const double> deflection, double scale,
+                                     double deformation_constant,
+                                     std::vector<double>* history = nullptr);
 
 // The critical intercepts of a force-moment interaction criterion (Nij, Nkm) for one
 // occupant: sim/data/nij_intercepts.csv (force = axial: positive tension, negative
 // compression) and sim/data/nkm_intercepts.csv (force = shear: positive anterior, negative
 // posterior). Moments: positive flexion, negative extension.
 struct NeckIntercepts {
-  std::string occupant;        // e.g. hybrid3_50m
+  std::string occupant;         // e.g. hybrid3_50m
   double force_positive = 0.0;  // [N] for force >= 0 (Nij: tension; Nkm: anterior shear)
   double force_negative = 0.0;  // [N] for force < 0, a positive number (compression; posterior)
   double flexion = 0.0;         // [N*m] for moment >= 0
@@ -89,8 +94,9 @@ struct NijResult {
   CriterionResult nte, ntf, nce, ncf;
 };
 // With `history`, Nij(t) per case (NTE, NTF, NCE, NCF), 0 where a sample is in another case.
-NijResult CalcNij(std::span<const double> time, std::span<const double> fz, std::span<const double> fx,
-                  std::span<const double> my, const NijIntercepts& intercepts, double condyle_offset,
+NijResult CalcNij(std::span<const double> time, std::span<const double> fz,
+                  std::span<const double> fx, std::span<const double> my,
+                  const NijIntercepts& intercepts, double condyle_offset,
                   std::array<std::vector<double>, 4>* history = nullptr);
 
 // Nkm for low-speed rear impacts (Schmitt et al. 2002) from the shear Fx [N] (anterior
@@ -101,8 +107,9 @@ struct NkmResult {
   CriterionResult nfa, nea, nfp, nep;
 };
 // With `history`, Nkm(t) per case (NFA, NEA, NFP, NEP), 0 where a sample is in another case.
-NkmResult CalcNkm(std::span<const double> time, std::span<const double> fx, std::span<const double> my,
-                  const NeckIntercepts& intercepts, std::array<std::vector<double>, 4>* history = nullptr);
+NkmResult CalcNkm(std::span<const double> time, std::span<const double> fx,
+                  std::span<const double> my, const NeckIntercepts& intercepts,
+                  std::array<std::vector<double>, 4>* history = nullptr);
 
 // Neck injury criterion for rear impacts (Bostroem et al. 1996):
 //   a_rel = a_T1 - a_head (x components [m/s^2], T1 and head CG or OC, in the vehicle's
@@ -111,8 +118,9 @@ NkmResult CalcNkm(std::span<const double> time, std::span<const double> fx, std:
 // The result is the maximum over the samples up to t_end (the head's contact with the
 // head restraint or 150 ms in the definition; pass +inf for all) and its time.
 // With `history`, NIC(t) at every sample (also after t_end).
-CriterionResult CalcNic(std::span<const double> time, std::span<const double> a_t1, std::span<const double> a_head,
-                        double t_end, double length = 0.2, std::vector<double>* history = nullptr);
+CriterionResult CalcNic(std::span<const double> time, std::span<const double> a_t1,
+                        std::span<const double> a_head, double t_end, double length = 0.2,
+                        std::vector<double>* history = nullptr);
 
 // Time at level against a limit curve (ECE R94-style neck and femur criteria): on a uniform
 // grid with sample and hold, the level the signal reaches or passes for a cumulative

@@ -29,8 +29,8 @@ void ForwardKinematics(const Model& model, const State& state, Kinematics& kin);
 // time t; gravity-like fields act at each link's mass centre.
 // With varying_only, only the time-varying parts (a(t) - constant), whose work is not in
 // FieldPotentialEnergy.
-void CalcFieldForces(const Model& model, const Kinematics& kin, double time, std::vector<Vector6d>& f_ext,
-                     bool varying_only = false);
+void CalcFieldForces(const Model& model, const Kinematics& kin, double time,
+                     std::vector<Vector6d>& f_ext, bool varying_only = false);
 
 // Generalised accelerations for generalised forces `tau` (nv) and external link forces.
 // Optionally the spatial acceleration of every link (link coordinates) and the wrench each

@@ -27,9 +27,9 @@ constexpr int kWorld = -1;  // the reference space, as a parent or an attachment
 // follows from the link kinematics directly.
 struct AttachedFrame {
   LinkIndex link = kWorld;
-  BodyIndex body = -1;                                  // -1 for the reference space
-  Eigen::Matrix3d R_LF = Eigen::Matrix3d::Identity();   // frame axes in link axes
-  Eigen::Vector3d p_LoFo_L = Eigen::Vector3d::Zero();   // [m] frame origin in the link frame
+  BodyIndex body = -1;                                 // -1 for the reference space
+  Eigen::Matrix3d R_LF = Eigen::Matrix3d::Identity();  // frame axes in link axes
+  Eigen::Vector3d p_LoFo_L = Eigen::Vector3d::Zero();  // [m] frame origin in the link frame
 };
 
 // ---------------------------------------------------------------------------- Restraints
@@ -61,12 +61,12 @@ struct Restraint {
   std::string path;
   SourceLoc loc;
   RestraintKind kind = RestraintKind::kCardan;
-  AttachedFrame frame1, frame2;       // coordinate systems, or the two points of KELVIN/POINT
-  JointIndex joint = -1;              // JOINT and SIX_DOF
+  AttachedFrame frame1, frame2;  // coordinate systems, or the two points of KELVIN/POINT
+  JointIndex joint = -1;         // JOINT and SIX_DOF
   std::vector<RestraintComponent> components;
-  double undeformed_length = 0.0;     // [m] KELVIN
-  double ramp_start = 0.0;            // [s] RAMP: load factor 0 before, 1 after ramp_end,
-  double ramp_end = 0.0;              // [s]   linear in between (no ramp when equal)
+  double undeformed_length = 0.0;  // [m] KELVIN
+  double ramp_start = 0.0;         // [s] RAMP: load factor 0 before, 1 after ramp_end,
+  double ramp_end = 0.0;           // [s]   linear in between (no ramp when equal)
   std::optional<PiecewiseLinear> bending_direction_scale;  // [-] of [rad] FLEX_TORS
 };
 
@@ -86,13 +86,14 @@ struct Sensor {
   SourceLoc loc;
   SensorKind kind = SensorKind::kJointConstraint;
   JointIndex joint = -1;
-  bool torque = false;          // JOINT_CONSTRAINT: TORQUE rather than FORCE
-  bool child_side = false;      // JOINT_CONSTRAINT: SELECT_OBJECT CHILD
-  int component = 0;            // 0..2 = X Y Z, 3 = R (resultant), 4 = XY (sqrt(x^2 + y^2))
+  bool torque = false;      // JOINT_CONSTRAINT: TORQUE rather than FORCE
+  bool child_side = false;  // JOINT_CONSTRAINT: SELECT_OBJECT CHILD
+  int component = 0;        // 0..2 = X Y Z, 3 = R (resultant), 4 = XY (sqrt(x^2 + y^2))
   BodySignal body_signal = BodySignal::kLinPos;
   RelSignal rel_signal = RelSignal::kDist;
   AttachedFrame frame1, frame2;
-  Eigen::Vector3d initial_position_W = Eigen::Vector3d::Zero();  // [m] BODY: origin at the start (LIN_DISP)
+  Eigen::Vector3d initial_position_W =
+      Eigen::Vector3d::Zero();  // [m] BODY: origin at the start (LIN_DISP)
   // Axes a BODY vector signal is expressed in (OUTPUT_BODY CRDSYS): 0 the reference space,
   // 1 frame 1 (the body's coordinate system), 2 frame 2.
   int axes = 0;
@@ -113,16 +114,16 @@ struct Surface {
   std::string path;
   SourceLoc loc;
   SurfaceKind kind = SurfaceKind::kEllipsoid;
-  AttachedFrame frame;                    // surface frame on the link (planes: identity at the link origin)
-  Eigen::Matrix3d R_BS = Eigen::Matrix3d::Identity();  // surface frame in the body frame
-  Eigen::Vector3d p_BS = Eigen::Vector3d::Zero();      // [m]
-  Eigen::Vector3d semi_axes = Eigen::Vector3d::Zero(); // [m] ellipsoid
-  double degree = 2.0;                    // [-] ellipsoid
-  std::array<Eigen::Vector3d, 3> points;  // [m] plane corners, in link coordinates
-  std::array<Eigen::Vector3d, 3> points_B;  // [m] plane corners, in body coordinates
-  double radius = 0.0;                    // [m] cylinder
-  double length = 0.0;                    // [m] cylinder
-  int characteristic = -1;                // CHAR: index into Model::contact_characteristics, or -1
+  AttachedFrame frame;  // surface frame on the link (planes: identity at the link origin)
+  Eigen::Matrix3d R_BS = Eigen::Matrix3d::Identity();   // surface frame in the body frame
+  Eigen::Vector3d p_BS = Eigen::Vector3d::Zero();       // [m]
+  Eigen::Vector3d semi_axes = Eigen::Vector3d::Zero();  // [m] ellipsoid
+  double degree = 2.0;                                  // [-] ellipsoid
+  std::array<Eigen::Vector3d, 3> points;                // [m] plane corners, in link coordinates
+  std::array<Eigen::Vector3d, 3> points_B;              // [m] plane corners, in body coordinates
+  double radius = 0.0;                                  // [m] cylinder
+  double length = 0.0;                                  // [m] cylinder
+  int characteristic = -1;  // CHAR: index into Model::contact_characteristics, or -1
 };
 
 // ---------------------------------------------------------------------------- Switches
@@ -139,13 +140,13 @@ struct Switch {
   std::string name;
   SourceLoc loc;
   SwitchKind kind = SwitchKind::kTime;
-  double time = 0.0;                // [s] TIME
-  SensorIndex sensor = -1;          // SENSOR
-  double level = 0.0;               // SENSOR, in the sensor's unit
-  double delay = 0.0;               // [s] SENSOR
-  bool greater_equal = true;        // SENSOR: GE (true) or LE
-  std::vector<LogicToken> logic;    // LOGIC, reverse Polish
-  std::vector<SwitchIndex> ports;   // MULTI_PORT, in sequence order
+  double time = 0.0;               // [s] TIME
+  SensorIndex sensor = -1;         // SENSOR
+  double level = 0.0;              // SENSOR, in the sensor's unit
+  double delay = 0.0;              // [s] SENSOR
+  bool greater_equal = true;       // SENSOR: GE (true) or LE
+  std::vector<LogicToken> logic;   // LOGIC, reverse Polish
+  std::vector<SwitchIndex> ports;  // MULTI_PORT, in sequence order
 };
 
 // STATE.JOINT: unlocks joints when a switch turns on.
@@ -165,8 +166,8 @@ struct JointStateChange {
 // the coordinate's position, velocity or acceleration follows a function of time.
 struct PrescribedMotion {
   SourceLoc loc;
-  int link = 0;          // the primitive's link
-  int kind = 0;          // 0 position, 1 velocity, 2 acceleration
+  int link = 0;  // the primitive's link
+  int kind = 0;  // 0 position, 1 velocity, 2 acceleration
   PiecewiseLinear function = PiecewiseLinear::Constant(0.0);  // [m | rad](/s)(/s) of time [s]
 
   // The coordinate's acceleration at time t (piecewise-linear positions have none between
@@ -185,13 +186,13 @@ struct Contact {
   std::string name;
   std::string path;
   SourceLoc loc;
-  double friction_coefficient = 0.0;                 // [-] FRIC_COEF
-  std::optional<PiecewiseLinear> friction_function;  // [-] of slip speed [m/s] (FRIC_FUNC)
-  double damping_coefficient = 0.0;                  // [N*s/m] DAMP_COEF of the contact
+  double friction_coefficient = 0.0;                     // [-] FRIC_COEF
+  std::optional<PiecewiseLinear> friction_function;      // [-] of slip speed [m/s] (FRIC_FUNC)
+  double damping_coefficient = 0.0;                      // [N*s/m] DAMP_COEF of the contact
   std::optional<PiecewiseLinear> damping_amplification;  // [-] of penetration [m] (DAMP_AMP_FUNC)
-  bool correct_initial = false;                      // INITIAL_TYPE="CORRECT"
-  double boundary_width = 0.0;                       // [m] of planes (BOUNDARY_WIDTH, INF allowed)
-  int first_pair = 0;                                // into Model::contact_pairs
+  bool correct_initial = false;                          // INITIAL_TYPE="CORRECT"
+  double boundary_width = 0.0;  // [m] of planes (BOUNDARY_WIDTH, INF allowed)
+  int first_pair = 0;           // into Model::contact_pairs
   int npairs = 0;
 };
 

@@ -6,8 +6,8 @@
 // forward and then backward over the signal, so the result has no phase shift and the
 // magnitude of a 4th-order filter:
 //   wd = 2 pi CFC k,  wa = tan(wd T / 2),  D = 1 + sqrt(2) wa + wa^2
-//   a0 = wa^2 / D,  a1 = 2 a0,  a2 = a0,  b1 = -2 (wa^2 - 1) / D,  b2 = (-1 + sqrt(2) wa - wa^2) / D
-//   y[i] = a0 x[i] + a1 x[i-1] + a2 x[i-2] + b1 y[i-1] + b2 y[i-2]
+//   a0 = wa^2 / D,  a1 = 2 a0,  a2 = a0,  b1 = -2 (wa^2 - 1) / D,  b2 = (-1 + sqrt(2) wa - wa^2) /
+//   D y[i] = a0 x[i] + a1 x[i-1] + a2 x[i-2] + b1 y[i-1] + b2 y[i-2]
 // with T the sample interval and k the design constant: 2.0775 in SAE J211/1 (the default),
 // 1.25 * 5/3 = 2.0833 in ISO 6487. The combined gain at frequency f is
 //   |H(f)| = 1 / (1 + (tan(pi f T) / wa)^4),
@@ -25,12 +25,12 @@
 
 namespace manikin::sim {
 
-inline constexpr double kCfcDesignConstantJ211 = 2.0775;       // SAE J211/1 (2014) Appendix C
+inline constexpr double kCfcDesignConstantJ211 = 2.0775;  // SAE J211/1 (2014) Appendix C
 inline constexpr double kCfcDesignConstantIso6487 = 1.25 * 5.0 / 3.0;  // ISO 6487 (2015) Annex A
 
 struct CfcFilterOptions {
   double design_constant = kCfcDesignConstantJ211;  // [-] k above
-  double padding_time = 0.01;                       // [s] length of each end's reflection (capped at the signal's)
+  double padding_time = 0.01;  // [s] length of each end's reflection (capped at the signal's)
 };
 
 // The class number of a deck FILTER value ("CFC60" -> 60, ..., "NONE" or "" -> 0); -1 for
@@ -40,12 +40,14 @@ int CfcClassOf(const std::string& filter);
 // The filter coefficients {a0, a1, a2, b1, b2} for class `cfc` at sample interval dt [s].
 // Throws std::invalid_argument unless cfc > 0, dt > 0 and the design frequency lies below
 // the Nyquist frequency (wd dt < pi).
-std::vector<double> CfcCoefficients(double cfc, double dt, double design_constant = kCfcDesignConstantJ211);
+std::vector<double> CfcCoefficients(double cfc, double dt,
+                                    double design_constant = kCfcDesignConstantJ211);
 
 // The signal x sampled every dt [s], filtered with class `cfc` (60, 180, 600, 1000 or any
 // positive class). A signal of fewer than 3 samples is returned unchanged. Throws
 // std::invalid_argument on a non-finite sample, naming its index.
-std::vector<double> FilterCfc(std::span<const double> x, double dt, double cfc, const CfcFilterOptions& options = {});
+std::vector<double> FilterCfc(std::span<const double> x, double dt, double cfc,
+                              const CfcFilterOptions& options = {});
 
 // The combined (forward and backward) gain of the digital filter at frequency f [Hz].
 double CfcGain(double f, double cfc, double dt, double design_constant = kCfcDesignConstantJ211);

@@ -23,10 +23,11 @@ FrameMotion CalcFrameMotion(const Kinematics& kin, const AttachedFrame& frame);
 
 // Adds a force F_W [N] acting at the point p_W [m] (both in the reference space) on `link`
 // to its external spatial force (link coordinates). Nothing for the reference space.
-void ApplyForce(const Kinematics& kin, LinkIndex link, const Eigen::Vector3d& p_W, const Eigen::Vector3d& F_W,
-                std::vector<Vector6d>& f_ext);
+void ApplyForce(const Kinematics& kin, LinkIndex link, const Eigen::Vector3d& p_W,
+                const Eigen::Vector3d& F_W, std::vector<Vector6d>& f_ext);
 // Adds a couple tau_W [N*m] (reference-space axes) on `link`.
-void ApplyTorque(const Kinematics& kin, LinkIndex link, const Eigen::Vector3d& tau_W, std::vector<Vector6d>& f_ext);
+void ApplyTorque(const Kinematics& kin, LinkIndex link, const Eigen::Vector3d& tau_W,
+                 std::vector<Vector6d>& f_ext);
 
 // What one restraint component did in the last evaluation (OUTPUT_RESTRAINT).
 struct ComponentResult {
@@ -37,21 +38,24 @@ struct ComponentResult {
 
 // Everything the element loads produce in one evaluation.
 struct ElementLoads {
-  std::vector<Vector6d> f_ext;                 // (nlink) external spatial forces, link coordinates
-  Eigen::VectorXd tau;                         // (nv) generalised forces (joint restraints)
-  std::vector<HysteresisState> hysteresis;     // (nhysteresis) the states after this evaluation
+  std::vector<Vector6d> f_ext;              // (nlink) external spatial forces, link coordinates
+  Eigen::VectorXd tau;                      // (nv) generalised forces (joint restraints)
+  std::vector<HysteresisState> hysteresis;  // (nhysteresis) the states after this evaluation
   std::vector<std::vector<ComponentResult>> restraint;  // (nrestraint) x components
-  double dissipation_power = 0.0;              // [W] damping + friction power (<= 0 when resisting)
-  std::vector<int> gimbal_guarded;             // restraints whose Cardan map hit the singularity
+  double dissipation_power = 0.0;   // [W] damping + friction power (<= 0 when resisting)
+  std::vector<int> gimbal_guarded;  // restraints whose Cardan map hit the singularity
   // Contacts.
-  std::vector<double> contact_offset;          // (npairs) INITIAL_TYPE="CORRECT" offsets after this evaluation
-  std::vector<Eigen::Vector3d> contact_force;  // [N] (ncontact) summed force on the slave surfaces, reference axes
-  std::vector<double> contact_penetration;     // [m] (ncontact) deepest penetration of the contact's pairs
+  std::vector<double>
+      contact_offset;  // (npairs) INITIAL_TYPE="CORRECT" offsets after this evaluation
+  std::vector<Eigen::Vector3d>
+      contact_force;  // [N] (ncontact) summed force on the slave surfaces, reference axes
+  std::vector<double>
+      contact_penetration;  // [m] (ncontact) deepest penetration of the contact's pairs
   // [W] (npairs) power of each pair's forces on the two bodies, F_B . (v_B - v_A) at the
   // contact point: > 0 when the pair gives energy to the bodies, < 0 when it takes it.
   std::vector<double> contact_pair_power;
-  int active_pairs = 0;                        // pairs touching in this evaluation
-  int deep_pair = -1;                          // a pair penetrating deeper than its ellipsoid allows, or -1
+  int active_pairs = 0;  // pairs touching in this evaluation
+  int deep_pair = -1;    // a pair penetrating deeper than its ellipsoid allows, or -1
 };
 
 // A surface placed in the reference space for this evaluation (the member of its kind).
@@ -63,12 +67,12 @@ struct PlacedSurface {
 
 // Contact workspace kept from step to step: warm starts and the broad-phase structures.
 struct ContactCache {
-  std::vector<EllipsoidPairCache> warm;                        // (npairs)
-  std::vector<std::vector<int>> pairs_of;                      // surface -> pairs it is side A or B of
-  std::vector<int> surfaces;                                   // surfaces in any pair
-  std::vector<AlignedBox> boxes;                               // (nsurface) this evaluation
-  std::vector<double> boundary_width;                          // [m] (nsurface) widest plane boundary
-  std::vector<int> last_checked;                               // (npairs) evaluation stamp
+  std::vector<EllipsoidPairCache> warm;    // (npairs)
+  std::vector<std::vector<int>> pairs_of;  // surface -> pairs it is side A or B of
+  std::vector<int> surfaces;               // surfaces in any pair
+  std::vector<AlignedBox> boxes;           // (nsurface) this evaluation
+  std::vector<double> boundary_width;      // [m] (nsurface) widest plane boundary
+  std::vector<int> last_checked;           // (npairs) evaluation stamp
   int stamp = 0;
   // Reused buffers of one evaluation (no allocation per step).
   std::vector<PlacedSurface> placed;
@@ -79,13 +83,14 @@ struct ContactCache {
 // Adds the loads of every restraint at `state` to `loads` (f_ext, tau), evaluating the
 // characteristics against state.hysteresis and storing the updated states in
 // loads.hysteresis (the caller commits them after an accepted step).
-void CalcRestraintLoads(const Model& model, const State& state, const Kinematics& kin, ElementLoads& loads);
+void CalcRestraintLoads(const Model& model, const State& state, const Kinematics& kin,
+                        ElementLoads& loads);
 
 // Adds the loads of every contact pair that touches (CONTACT.MB_MB; docs/theory/contacts.md):
 // a broad phase over the pairs' bounding boxes, the pair's geometry
 // query, the characteristic on the penetration, damping and regularised Coulomb friction.
-void CalcContactLoads(const Model& model, const State& state, const Kinematics& kin, ElementLoads& loads,
-                      ContactCache& cache);
+void CalcContactLoads(const Model& model, const State& state, const Kinematics& kin,
+                      ElementLoads& loads, ContactCache& cache);
 
 // Where a contact pair stands, for the initial-contact report (docs/theory/contacts.md,
 // "Initial distances").
@@ -103,12 +108,12 @@ enum class PairProximity {
 // surface. The thickness of a surface is an ellipsoid's smallest semi-axis or a cylinder's
 // radius; a plane has none, so the other surface decides.
 struct PairDistance {
-  int pair = 0;                   // Model::contact_pairs
+  int pair = 0;  // Model::contact_pairs
   PairProximity proximity = PairProximity::kApart;
-  double distance = 0.0;          // [m] > 0 apart, < 0 overlapping (minus the depth)
-  double thickness = 0.0;         // [m] of the thinner surface
-  int thinner = -1;               // Model::surfaces: the surface that sets `thickness`
-  double fraction = 0.0;          // [-] depth / thickness (0 when apart)
+  double distance = 0.0;   // [m] > 0 apart, < 0 overlapping (minus the depth)
+  double thickness = 0.0;  // [m] of the thinner surface
+  int thinner = -1;        // Model::surfaces: the surface that sets `thickness`
+  double fraction = 0.0;   // [-] depth / thickness (0 when apart)
 };
 
 // Every contact pair at the positions of `kin`, in pair order, through the pair's own
@@ -117,6 +122,7 @@ struct PairDistance {
 std::vector<PairDistance> CalcContactPairDistances(const Model& model, const Kinematics& kin);
 
 // Velocity [m/s] of the point of `link` at p_W (reference space), in reference axes.
-Eigen::Vector3d CalcPointVelocity(const Kinematics& kin, LinkIndex link, const Eigen::Vector3d& p_W);
+Eigen::Vector3d CalcPointVelocity(const Kinematics& kin, LinkIndex link,
+                                  const Eigen::Vector3d& p_W);
 
 }  // namespace manikin::sim

@@ -17,11 +17,13 @@
 
 namespace manikin::sim {
 
-inline constexpr double kStandardGravity = 9.80665;  // [m/s^2] ISO 80000-3; 1 g for HIC and the 3 ms criteria
+inline constexpr double kStandardGravity =
+    9.80665;  // [m/s^2] ISO 80000-3; 1 g for HIC and the 3 ms criteria
 
 // x sampled at the times `from`, linearly interpolated at the times `to` (exact where a
 // time of `to` is one of `from`; held constant beyond the ends).
-std::vector<double> Resample(std::span<const double> from, std::span<const double> x, std::span<const double> to);
+std::vector<double> Resample(std::span<const double> from, std::span<const double> x,
+                             std::span<const double> to);
 
 // Filters a list of channels recorded on one grid (`time`, uniform): each channel with
 // cfc > 0 through FilterCfc, then every resultant channel (resultant_of_previous) replaced
@@ -30,7 +32,8 @@ std::vector<double> Resample(std::span<const double> from, std::span<const doubl
 // class, naming the channel.
 std::vector<std::vector<double>> FilterChannels(const std::vector<Channel>& channels,
                                                 const std::vector<std::vector<double>>& raw,
-                                                std::span<const double> time, const CfcFilterOptions& options);
+                                                std::span<const double> time,
+                                                const CfcFilterOptions& options);
 
 // One signal an injury criterion reads, filtered: its sample times [s] and its channels
 // (vector outputs: X Y Z R; a distance: one channel).
@@ -47,12 +50,12 @@ struct PeakValue {
   std::string criterion;  // the INJURY element's NAME, e.g. HIC15_inj
   std::string element;    // e.g. INJURY.HIC
   double value = 0.0;
-  std::string unit;       // "-", "g", "m/s", "N", "m^2/s^2"
-  double t1 = 0.0;        // [s] where the criterion has an interval or a time
-  double t2 = 0.0;        // [s]
+  std::string unit;  // "-", "g", "m/s", "N", "m^2/s^2"
+  double t1 = 0.0;   // [s] where the criterion has an interval or a time
+  double t2 = 0.0;   // [s]
   bool has_times = true;
-  std::string inputs;     // the signals it read, with their filters
-  std::string note;       // e.g. the duration of a time-at-level maximum, the limit curve
+  std::string inputs;  // the signals it read, with their filters
+  std::string note;    // e.g. the duration of a time-at-level maximum, the limit curve
 };
 
 // What one criterion produced: its PEAK row and the time histories it reports (INJURY
@@ -79,8 +82,8 @@ InjuryOutcome EvaluateInjury(const Injury& injury, const std::vector<InjurySigna
 // The PEAK file: readable text (<run>.peak) and CSV (<run>.peak.csv). `title` is the
 // run's or the input file's name. Each is written to a temporary file and renamed, so a
 // failed write leaves no half file. Returns "" or what failed.
-std::string WritePeakFiles(const std::string& text_path, const std::string& csv_path, const std::string& title,
-                           const std::vector<PeakValue>& peaks);
+std::string WritePeakFiles(const std::string& text_path, const std::string& csv_path,
+                           const std::string& title, const std::vector<PeakValue>& peaks);
 
 // The PEAK CSV as text (what WritePeakFiles writes to csv_path).
 std::string FormatPeakCsv(const std::string& title, const std::vector<PeakValue>& peaks);
@@ -110,7 +113,8 @@ struct SignalTable {
 // problem: a cell that is not a finite number, a row with another number of cells than
 // the header, times that do not increase, no data rows.
 SignalTable ReadSignalTable(const std::string& path, const std::string& time_column = "");
-SignalTable ParseSignalTable(const std::string& text, const std::string& path, const std::string& time_column = "");
+SignalTable ParseSignalTable(const std::string& text, const std::string& path,
+                             const std::string& time_column = "");
 
 // The physical quantities of a signal file's columns, and the unit spellings known for each
 // (manikin-injury's --*-unit options and a file's units row): s, ms; m/s^2, g, mm/ms^2;
@@ -127,8 +131,8 @@ std::string KnownUnits(Quantity q);
 // --*-unit value, "" when not given), else SI. Throws std::invalid_argument naming the file,
 // the units row's line and the column for a unit it does not know, and naming both when
 // `option_unit` is given and differs from the file's.
-double ColumnUnitFactor(const SignalTable& table, size_t column, Quantity q, const std::string& option,
-                        const std::string& option_unit);
+double ColumnUnitFactor(const SignalTable& table, size_t column, Quantity q,
+                        const std::string& option, const std::string& option_unit);
 
 // Reads a PEAK CSV (FormatPeakCsv's layout). Throws std::invalid_argument naming the file
 // and line of the first malformed row.

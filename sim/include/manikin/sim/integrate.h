@@ -16,9 +16,11 @@ namespace manikin::sim {
 Eigen::VectorXd CalcAccelerations(const Model& model, const State& state, Kinematics& kin);
 
 // dq/dt for velocities v at positions q (nq): the map the RK4 integrator needs.
-Eigen::VectorXd PositionDerivative(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+Eigen::VectorXd PositionDerivative(const Model& model, const Eigen::VectorXd& q,
+                                   const Eigen::VectorXd& v);
 // q <- q (+) v*dt on every primitive (exponential map for rotations).
-void IntegratePositions(const Model& model, const Eigen::VectorXd& v, double dt, Eigen::VectorXd& q);
+void IntegratePositions(const Model& model, const Eigen::VectorXd& v, double dt,
+                        Eigen::VectorXd& q);
 void NormalizeQuaternions(const Model& model, Eigen::VectorXd& q);
 // Zeroes the velocity (or acceleration) entries of locked joints.
 void ZeroLockedVelocities(const Model& model, const std::vector<bool>& locked, Eigen::VectorXd& v);

@@ -43,7 +43,8 @@ Eigen::Matrix3d CardanRateMatrix(const Eigen::Vector3d& phi);
 bool CardanLoadMap(const Eigen::Vector3d& phi, double min_det, Eigen::Matrix3d& E_inv_T);
 // The successive x-y-z angles phi of R and CardanLoadMap(phi) at once, the sines and
 // cosines taken from R's entries (no trigonometric calls away from the singularity).
-bool CardanAnglesAndLoadMap(const Eigen::Matrix3d& R, double min_det, Eigen::Vector3d& phi, Eigen::Matrix3d& E_inv_T);
+bool CardanAnglesAndLoadMap(const Eigen::Matrix3d& R, double min_det, Eigen::Vector3d& phi,
+                            Eigen::Matrix3d& E_inv_T);
 
 // Degrees of freedom of joint j: values and rates (size JointDofNames(type).size()).
 void CalcJointDofs(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
@@ -52,8 +53,9 @@ void CalcJointDofs(const Model& model, const Eigen::VectorXd& q, const Eigen::Ve
 // Second derivatives of the degrees of freedom of joint j at accelerations qdd (nv):
 // [m/s^2 | rad/s^2], the accelerations OUTPUT_JOINT_DOF writes (exact, also for rotations
 // held by quaternions).
-void CalcJointDofAccelerations(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                               const Eigen::VectorXd& qdd, JointIndex j, std::vector<double>& acc);
+void CalcJointDofAccelerations(const Model& model, const Eigen::VectorXd& q,
+                               const Eigen::VectorXd& v, const Eigen::VectorXd& qdd, JointIndex j,
+                               std::vector<double>& acc);
 
 // Adds the generalised loads Q (one per degree of freedom, power Q . rates) of joint j to
 // the primitive generalised forces tau (nv).

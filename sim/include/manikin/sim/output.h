@@ -12,13 +12,13 @@
 namespace manikin::sim {
 
 enum class ChannelSource {
-  kProbe,       // Model::probes[index]: OUTPUT_BODY, OUTPUT_BODY_REL, OUTPUT_JOINT_CONSTRAINT
-  kJointDof,    // joint `index`, degree of freedom `component`, sub 0 POS, 1 VEL, 2 ACC
-  kRestraint,   // restraint `index`, component `component`, sub: 0 deflection, 1 rate,
-                //   2 load, 3 elastic, 4 damping, 5 friction
-  kSensor,      // Model::sensors[index]
-  kSwitch,      // Model::switches[index]: 1 on, 0 off
-  kContact,     // Model::contact_probes[index], sub 0..2 force X Y Z, 3 resultant, 4 penetration
+  kProbe,      // Model::probes[index]: OUTPUT_BODY, OUTPUT_BODY_REL, OUTPUT_JOINT_CONSTRAINT
+  kJointDof,   // joint `index`, degree of freedom `component`, sub 0 POS, 1 VEL, 2 ACC
+  kRestraint,  // restraint `index`, component `component`, sub: 0 deflection, 1 rate,
+               //   2 load, 3 elastic, 4 damping, 5 friction
+  kSensor,     // Model::sensors[index]
+  kSwitch,     // Model::switches[index]: 1 on, 0 off
+  kContact,    // Model::contact_probes[index], sub 0..2 force X Y Z, 3 resultant, 4 penetration
 };
 
 // What one OUTPUT_CONTACT column set reads: the force on the slave surfaces summed over
@@ -48,13 +48,26 @@ struct Channel {
 
 // One time-history file: <base>.<family>.csv in the run directory.
 struct OutputFileSpec {
-  std::string base;    // FILENAME of the TIME_HISTORY_* element, or the deck's stem
-  std::string family;  // lps lds lvl lac aps avl aac rds dvl rac frc trq jps jvl jac rtf rtt sns swi cntfrc
+  std::string base;  // FILENAME of the TIME_HISTORY_* element, or the deck's stem
+  std::string
+      family;  // lps lds lvl lac aps avl aac rds dvl rac frc trq jps jvl jac rtf rtt sns swi cntfrc
   std::vector<Channel> channels;
   std::string file_name() const { return base + "." + family + ".csv"; }
 };
 
-enum class InjuryKind { kHic, kContiguous3ms, kCumulative3ms, kVc, kLoadCell, kNij, kNkm, kNic, kFnic, kCti, kFfc };
+enum class InjuryKind {
+  kHic,
+  kContiguous3ms,
+  kCumulative3ms,
+  kVc,
+  kLoadCell,
+  kNij,
+  kNkm,
+  kNic,
+  kFnic,
+  kCti,
+  kFfc
+};
 
 // One INJURY.* element, compiled: the signals it reads (each the channels of one OUTPUT_*
 // element, recorded for it whether or not a TIME_HISTORY file lists that output, with the
@@ -69,16 +82,16 @@ struct Injury {
   // {acceleration, distance}. Vector signals have four channels X Y Z R, distances one.
   std::vector<std::vector<Channel>> inputs;
   std::vector<std::string> input_names;  // the OUTPUT_* elements' names
-  int component = 3;             // LOAD_CELL: 0..3 X Y Z R
-  std::string option;            // NIJ/NKM LOAD_CASE, FNIC COMPONENT
-  std::string table_key;         // INTERCEPTS or LIMIT_CURVE
-  double window = 0.036;         // [s] HIC
-  double chest_depth = 0.0;      // [m] VC
-  double scale = 1.0;            // [-] VC
-  double deform_const = 1.0;     // [-] VC
-  double condyle_offset = 0.0;   // [m] NIJ, NKM, FNIC
-  double time_end = 0.0;         // [s] NIC (0: the whole run)
-  double length = 0.2;           // [m] NIC
+  int component = 3;                     // LOAD_CELL: 0..3 X Y Z R
+  std::string option;                    // NIJ/NKM LOAD_CASE, FNIC COMPONENT
+  std::string table_key;                 // INTERCEPTS or LIMIT_CURVE
+  double window = 0.036;                 // [s] HIC
+  double chest_depth = 0.0;              // [m] VC
+  double scale = 1.0;                    // [-] VC
+  double deform_const = 1.0;             // [-] VC
+  double condyle_offset = 0.0;           // [m] NIJ, NKM, FNIC
+  double time_end = 0.0;                 // [s] NIC (0: the whole run)
+  double length = 0.2;                   // [m] NIC
 };
 
 }  // namespace manikin::sim

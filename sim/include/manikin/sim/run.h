@@ -32,20 +32,20 @@ inline constexpr double kEnergyWarningFraction = 0.01;  // [-]
 inline constexpr double kEnergyWarningFloor = 1.0;  // [J]
 
 struct RunOptions {
-  std::string run_dir = ".";              // created when missing
-  std::string deck_path;                  // for the log and the kinematics file
-  std::optional<double> end_time;         // [s] overrides TIME_END
-  std::vector<std::string> remarks;       // compile warnings, copied into the log
+  std::string run_dir = ".";                     // created when missing
+  std::string deck_path;                         // for the log and the kinematics file
+  std::optional<double> end_time;                // [s] overrides TIME_END
+  std::vector<std::string> remarks;              // compile warnings, copied into the log
   const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by SIGINT) to stop cleanly
   // Called about five times per wall-clock second: simulated time, end time, steps, wall [s].
   std::function<void(double, double, long, double)> progress;
 };
 
 struct RunSummary {
-  bool completed = false;        // reached the end time
-  std::string stop_reason;       // why not: instability (element, bodies, time), interruption, I/O
+  bool completed = false;   // reached the end time
+  std::string stop_reason;  // why not: instability (element, bodies, time), interruption, I/O
   long steps = 0;
-  double end_time = 0.0;         // [s] simulated time reached
+  double end_time = 0.0;  // [s] simulated time reached
   double wall_seconds = 0.0;
   double us_per_step = 0.0;
   Energy initial, final;         // [J]
@@ -54,8 +54,9 @@ struct RunSummary {
   double work_fields = 0.0;      // [J] time-varying acceleration fields
   double work_prescribed = 0.0;  // [J] loads driving prescribed motion
   double energy_error = 0.0;     // [J] (T + V) - (T0 + V0) - work
-  double stored_initial = 0.0;   // [J] U0, elastic energy in the restraints and contacts at the start
-  int energy_warnings = 0;       // output times at which the energy check failed
+  double stored_initial =
+      0.0;                  // [J] U0, elastic energy in the restraints and contacts at the start
+  int energy_warnings = 0;  // output times at which the energy check failed
   // Every contact pair at the start (also in <run>.contact_init.csv).
   std::vector<PairDistance> initial_contacts;
   // What the run warns about, with the deck line of the element (a contact that starts too
@@ -91,7 +92,8 @@ struct RunSummary {
 RunSummary RunSimulation(const Model& model, const RunOptions& options, std::ostream& log);
 
 // The value a time-history channel records at the state `data` was computed for.
-double CalcChannelValue(const Model& model, const State& state, const Data& data, const Channel& channel);
+double CalcChannelValue(const Model& model, const State& state, const Data& data,
+                        const Channel& channel);
 
 // Every joint's degrees of freedom in the INITIAL.JOINT_POS convention, for the JNTPOS file.
 std::vector<JointDofs> CalcJntposJoints(const Model& model, const State& state);

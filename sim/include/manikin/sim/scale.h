@@ -30,11 +30,11 @@ namespace manikin::scale {
 enum class DimensionKind { kMass, kHeight, kLength, kBreadth, kDepth, kCircumference };
 
 struct DimensionDef {
-  int number = 0;                // 1..35, the order of docs/anthropometry.md
-  std::string_view key;          // identifier used in files: "stature", "seated_height", ...
-  std::string_view name;         // "Standing Height"
+  int number = 0;         // 1..35, the order of docs/anthropometry.md
+  std::string_view key;   // identifier used in files: "stature", "seated_height", ...
+  std::string_view name;  // "Standing Height"
   DimensionKind kind = DimensionKind::kLength;
-  std::string_view definition;   // how it is measured (our paraphrase of the survey definitions)
+  std::string_view definition;  // how it is measured (our paraphrase of the survey definitions)
 };
 
 const std::vector<DimensionDef>& Dimensions();
@@ -52,8 +52,8 @@ int PartIndex(std::string_view name);
 struct PartSpec {
   std::string name;
   int line = 0;
-  std::vector<std::string> bodies;         // BODY.RIGID names
-  std::array<std::string, 3> governs;      // dimension keys for depth (x), breadth (y), length (z)
+  std::vector<std::string> bodies;     // BODY.RIGID names
+  std::array<std::string, 3> governs;  // dimension keys for depth (x), breadth (y), length (z)
 };
 
 // A named posture: joint positions written over the deck's INITIAL.JOINT_POS (in the
@@ -61,7 +61,8 @@ struct PartSpec {
 struct PostureSpec {
   std::string name;
   int line = 0;
-  std::vector<std::pair<std::string, std::map<std::string, std::string>>> joints;  // joint -> DOF -> value
+  std::vector<std::pair<std::string, std::map<std::string, std::string>>>
+      joints;  // joint -> DOF -> value
 };
 
 // How one dimension is measured on the model: the extent of some surfaces along the model
@@ -71,23 +72,24 @@ struct PostureSpec {
 struct MeasureSpec {
   std::string dimension;
   int line = 0;
-  std::string type;          // HEIGHT | BREADTH | DEPTH | LENGTH_X | MASS
-  std::string posture;       // "" = the deck's own posture
+  std::string type;     // HEIGHT | BREADTH | DEPTH | LENGTH_X | MASS
+  std::string posture;  // "" = the deck's own posture
   std::vector<std::string> top, bottom, surfaces;
   std::vector<std::pair<int, int>> adjust;  // (part index, direction 0..2)
 };
 
 struct ParModel {
-  std::string path;          // the .par file
-  std::string user_file;     // the reference _usr.xml, resolved relative to the .par
-  std::string model_name;    // NAME of the scaled model's SYSTEM.MODEL, e.g. "Pedestrian_50th"
-  std::string sex;           // M | F
-  std::map<std::string, double> reference;        // dimension key -> value (SI)
+  std::string path;        // the .par file
+  std::string user_file;   // the reference _usr.xml, resolved relative to the .par
+  std::string model_name;  // NAME of the scaled model's SYSTEM.MODEL, e.g. "Pedestrian_50th"
+  std::string sex;         // M | F
+  std::map<std::string, double> reference;  // dimension key -> value (SI)
   std::map<std::string, std::string> reference_source;
-  std::vector<PartSpec> parts;                    // in PartNames() order
+  std::vector<PartSpec> parts;  // in PartNames() order
   std::vector<PostureSpec> postures;
   std::vector<MeasureSpec> measures;
-  std::map<std::string, std::string> joint_part;  // joint name -> part name (default: child body's part)
+  std::map<std::string, std::string>
+      joint_part;  // joint name -> part name (default: child body's part)
   // Ground: after scaling, the joint's translation DOF is set so that the lowest point of
   // the surfaces is where it was in the reference model.
   std::string ground_joint, ground_dof;
@@ -109,18 +111,18 @@ std::string_view TargetOriginName(TargetOrigin o);
 
 struct Target {
   enum class Mode { kAnthropometry, kFactors, kRegression } mode = Mode::kAnthropometry;
-  std::string source;                                   // file or "regression M 1.74 m 75.7 kg"
-  std::map<std::string, double> values;                 // dimension key -> target value
+  std::string source;                    // file or "regression M 1.74 m 75.7 kg"
+  std::map<std::string, double> values;  // dimension key -> target value
   std::map<std::string, TargetOrigin> origin;
-  std::map<std::string, int> line;                      // line of the dimension's row in the target file
-  std::map<std::string, double> residual_sd;            // regression: 1-sigma scatter [m]
-  std::vector<PartFactors> factors;                     // kFactors: one per part (PartNames order)
-  std::map<std::string, double> defines;                // DEFINE overrides (VAR_NAME -> value)
+  std::map<std::string, int> line;            // line of the dimension's row in the target file
+  std::map<std::string, double> residual_sd;  // regression: 1-sigma scatter [m]
+  std::vector<PartFactors> factors;           // kFactors: one per part (PartNames order)
+  std::map<std::string, double> defines;      // DEFINE overrides (VAR_NAME -> value)
   std::map<std::string, std::string> define_source;
-  std::map<std::string, int> define_line;               // line of the define row in the target file
-  std::string model_name;                               // NAME for the scaled SYSTEM.MODEL ("" keeps)
-  std::string sex;                                      // for the regression / report
-  std::optional<double> age;                            // [year]
+  std::map<std::string, int> define_line;  // line of the define row in the target file
+  std::string model_name;                  // NAME for the scaled SYSTEM.MODEL ("" keeps)
+  std::string sex;                         // for the regression / report
+  std::optional<double> age;               // [year]
   // Material factor: the ratio of the target's elastic moduli (and strengths) to the
   // reference's, for all parts; 1 (off) unless asked for (docs/theory/scaling.md).
   double modulus_ratio = 1.0;
@@ -152,7 +154,7 @@ bool FillTarget(const ParModel& par, Target& target, Diagnostics& diag);
 
 struct MeasuredDimension {
   std::string key;
-  double reference = 0;           // stated in the .par
+  double reference = 0;  // stated in the .par
   double target = 0;
   double measured_reference = 0;  // measured on the reference model (NaN: no MEASURE)
   double achieved = 0;            // measured on the scaled model
@@ -167,14 +169,14 @@ struct DefineChange {
 };
 
 struct ScaleResult {
-  Deck deck;                              // the scaled user file and its include
-  std::string reference_inc;              // the reference include file, as read
-  std::vector<PartFactors> factors;       // final, per part
+  Deck deck;                                     // the scaled user file and its include
+  std::string reference_inc;                     // the reference include file, as read
+  std::vector<PartFactors> factors;              // final, per part
   std::vector<double> part_mass_ref, part_mass;  // [kg]
-  double time_factor_body = 1.0;          // mass-weighted mean time factor (report)
+  double time_factor_body = 1.0;                 // mass-weighted mean time factor (report)
   std::vector<MeasuredDimension> measured;
   std::vector<DefineChange> defines;
-  std::vector<std::string> notes;         // what the report should say (cloned characteristics, ...)
+  std::vector<std::string> notes;  // what the report should say (cloned characteristics, ...)
   double weight_ref = 0, weight = 0;
   int fit_iterations = 0;
 };
@@ -196,8 +198,9 @@ std::map<std::string, double> MeasureDeck(const ParModel& par, const Deck& deck,
 // A scenario deck (e.g. models/e_ped50el.xml) for the scaled model: the system that includes
 // the reference include file takes the scaled include, the scaled DEFINE values and the
 // scaled translations of its INITIAL.JOINT_POS; its rotations (the scenario's posture) stay.
-std::optional<Document> ScaleScenario(const ScaleResult& r, const std::string& reference_inc, const Deck& scenario,
-                                      const std::string& inc_name, Diagnostics& diag);
+std::optional<Document> ScaleScenario(const ScaleResult& r, const std::string& reference_inc,
+                                      const Deck& scenario, const std::string& inc_name,
+                                      Diagnostics& diag);
 
 // The report, as text and as CSV (docs/file-formats.md, "Scaling report").
 std::string ReportText(const ParModel& par, const Target& target, const ScaleResult& r);

@@ -16,14 +16,14 @@ namespace manikin::sim {
 
 struct Data {
   Kinematics kin;
-  ElementLoads loads;                   // element loads (restraints, contacts)
-  ContactCache contact_cache;           // warm starts and broad phase, kept between steps
-  std::vector<Vector6d> f_field;        // (nlink) field loads, link coordinates
-  std::vector<Vector6d> f_total;        // (nlink) f_field + loads.f_ext
-  Eigen::VectorXd qdd;                  // (nv)
-  std::vector<Vector6d> a_link;         // (nlink) spatial accelerations, link coordinates
-  std::vector<Vector6d> f_joint;        // (nlink) wrench transmitted into each link
-  std::vector<double> sensor;           // (nsensor) sensor values at state.time
+  ElementLoads loads;             // element loads (restraints, contacts)
+  ContactCache contact_cache;     // warm starts and broad phase, kept between steps
+  std::vector<Vector6d> f_field;  // (nlink) field loads, link coordinates
+  std::vector<Vector6d> f_total;  // (nlink) f_field + loads.f_ext
+  Eigen::VectorXd qdd;            // (nv)
+  std::vector<Vector6d> a_link;   // (nlink) spatial accelerations, link coordinates
+  std::vector<Vector6d> f_joint;  // (nlink) wrench transmitted into each link
+  std::vector<double> sensor;     // (nsensor) sensor values at state.time
 };
 
 // Everything at `state` without changing it: kinematics, loads, accelerations, the
@@ -33,13 +33,14 @@ void CalcDynamics(const Model& model, const State& state, Data& data);
 // Constraint wrench of joint j (what the joint holds beyond its free directions):
 // [torque; force] [N*m; N] acting on the child, about the origin of joint frame 2 in its
 // axes (child side), or the reaction on the parent in joint frame 1's axes (parent side).
-Vector6d CalcJointConstraintLoad(const Model& model, const State& state, const Data& data, JointIndex j,
-                                 bool child_side);
+Vector6d CalcJointConstraintLoad(const Model& model, const State& state, const Data& data,
+                                 JointIndex j, bool child_side);
 
 // Sensor values at the state `data` was computed for.
 void CalcSensors(const Model& model, const State& state, Data& data);
 // One sensor's (or output probe's) value: [N | N*m | m | m/s | m/s^2 | rad | rad/s | rad/s^2].
-double CalcSensorValue(const Model& model, const State& state, const Data& data, const Sensor& sensor);
+double CalcSensorValue(const Model& model, const State& state, const Data& data,
+                       const Sensor& sensor);
 
 // Updates switch states from the sensor values and applies STATE.JOINT: returns the joints
 // unlocked in this call.
@@ -60,7 +61,8 @@ Energy CalcEnergy(const Model& model, const Data& data);
 // pairs' power|) first, then the largest of the other kind (a restraint by power, a
 // contact by force), then the body; parts without a candidate are left out. The deck
 // location of the leading element goes to `largest_power` when given.
-std::string DescribeEnergyCarriers(const Model& model, const Data& data, SourceLoc* largest_power = nullptr);
+std::string DescribeEnergyCarriers(const Model& model, const Data& data,
+                                   SourceLoc* largest_power = nullptr);
 
 // The first half of a step: CalcDynamics at the state, then the switches (a joint they
 // unlock is evaluated again, free). Output is recorded between the two halves.
@@ -70,9 +72,9 @@ std::vector<JointIndex> BeginStep(const Model& model, State& state, Data& data);
 // the hysteresis states and the energy terms. Returns "" or what became non-finite.
 std::string FinishStep(const Model& model, State& state, Data& data);
 
-// BeginStep then FinishStep: one step of model.time_step by the model's method. The first non-finite value found
-// (acceleration, coordinate, element load) is described in the returned string, with the
-// element and the time; "" when the step is sound.
+// BeginStep then FinishStep: one step of model.time_step by the model's method. The first
+// non-finite value found (acceleration, coordinate, element load) is described in the returned
+// string, with the element and the time; "" when the step is sound.
 std::string Step(const Model& model, State& state, Data& data);
 
 }  // namespace manikin::sim

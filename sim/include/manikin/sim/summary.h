@@ -16,29 +16,30 @@ namespace manikin::sim {
 
 struct BodySummary {
   std::string name, system;
-  double mass = 0.0;                    // [kg]
-  Eigen::Vector3d cog_W;                // [m] centre of gravity in the reference space, initial posture
-  std::array<double, 3> principal{};    // [kg*m^2] principal moments about the centre, ascending
+  double mass = 0.0;      // [kg]
+  Eigen::Vector3d cog_W;  // [m] centre of gravity in the reference space, initial posture
+  std::array<double, 3> principal{};  // [kg*m^2] principal moments about the centre, ascending
 };
 
 struct SystemSummary {
   std::string name;
   int nbody = 0, njoint = 0, ndof = 0;
-  double mass = 0.0;                    // [kg]
+  double mass = 0.0;                                // [kg]
   Eigen::Vector3d cog_W = Eigen::Vector3d::Zero();  // [m] (zero when massless)
 };
 
 struct ContactSummary {
   std::string name;
-  int npairs = 0;                       // candidate surface pairs
+  int npairs = 0;  // candidate surface pairs
 };
 
 struct ModelSummary {
-  std::vector<BodySummary> bodies;      // deck order
-  std::vector<SystemSummary> systems;   // in the order their first body appears
-  SystemSummary total;                  // all bodies and joints ("" name)
-  std::vector<std::pair<std::string, int>> joints_by_type;  // JOINT.* element -> count, in the order first met
-  int nlocked = 0;                      // joints locked at the start
+  std::vector<BodySummary> bodies;     // deck order
+  std::vector<SystemSummary> systems;  // in the order their first body appears
+  SystemSummary total;                 // all bodies and joints ("" name)
+  std::vector<std::pair<std::string, int>>
+      joints_by_type;  // JOINT.* element -> count, in the order first met
+  int nlocked = 0;     // joints locked at the start
   std::vector<ContactSummary> contacts;
   int npairs = 0;
 };
