@@ -59,7 +59,9 @@ enable_language(C)
 find_package(HDF5 REQUIRED COMPONENTS C)  # the kinematics file (libcore, private)
 
 add_subdirectory(libcore)
+add_subdirectory(injury)
 add_subdirectory(sim)
+add_subdirectory(scale)
 add_subdirectory(render)
 add_subdirectory(tools)
 

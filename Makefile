@@ -37,7 +37,7 @@ test-fast: build
 # UndefinedBehaviorSanitizer.
 test-sanitize: deps
 	@cmake -S . -B $(ASAN) -DCMAKE_BUILD_TYPE=Debug -DMANIKIN_SANITIZE=ON -DMANIKIN_BUILD_BENCH=OFF >/dev/null
-	@cmake --build $(ASAN) -j$(JOBS) --target manikin_core_tests manikin_sim_tests manikin_render_tests manikin-check manikin-sim manikin-injury manikin-jntpos manikin-scale
+	@cmake --build $(ASAN) -j$(JOBS) --target manikin_core_tests manikin_sim_tests manikin_scale_tests manikin_injury_tests manikin_render_tests manikin-check manikin-sim manikin-injury manikin-jntpos manikin-scale
 	@ctest --test-dir $(ASAN) -L sanitize --output-on-failure -j$(JOBS)
 
 bench: build

@@ -6,7 +6,7 @@ target_link_libraries(manikin_bench_io PRIVATE manikin::core benchmark::benchmar
 add_executable(manikin_bench_geometry geometry_bench.cc)
 target_link_libraries(manikin_bench_geometry PRIVATE manikin::core benchmark::benchmark)
 add_executable(manikin_bench_sim sim_bench.cc)
-target_link_libraries(manikin_bench_sim PRIVATE manikin::sim benchmark::benchmark)
+target_link_libraries(manikin_bench_sim PRIVATE manikin::sim manikin::scale benchmark::benchmark)
 target_compile_definitions(manikin_bench_sim PRIVATE MANIKIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(manikin_bench_render render_bench.cc)
 target_link_libraries(manikin_bench_render PRIVATE manikin::sim manikin::render benchmark::benchmark)

@@ -17,7 +17,7 @@
 #include "manikin/core/deck_reader.h"
 #include "manikin/sim/compile.h"
 #include "manikin/sim/run.h"
-#include "manikin/sim/scale.h"
+#include "manikin/scale/scale.h"
 #include "manikin/sim/step.h"
 
 namespace {

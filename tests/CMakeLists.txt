@@ -44,6 +44,10 @@ add_test(NAME tool.manikin_injury
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/manikin_injury_test.sh
           $<TARGET_FILE:manikin-injury> $<TARGET_FILE:manikin-sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tool.manikin_injury PROPERTIES LABELS "tools;sanitize")
+add_test(NAME tool.manikin_injury_links_no_solver
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/injury_links_no_solver_test.sh
+          $<TARGET_FILE:manikin-injury> $<TARGET_FILE:manikin-sim>)
+set_tests_properties(tool.manikin_injury_links_no_solver PROPERTIES LABELS "tools")
 add_test(NAME tool.manikin_render
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/manikin_render_test.sh
           $<TARGET_FILE:manikin-render> $<TARGET_FILE:manikin-sim> ${PROJECT_SOURCE_DIR})
@@ -57,8 +61,10 @@ add_test(NAME tool.manikin_scale
           $<TARGET_FILE:manikin-scale> $<TARGET_FILE:manikin-check> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tool.manikin_scale PROPERTIES LABELS "tools;sanitize")
 
-# Solver tests (tests/sim/).
+# Solver tests (tests/sim/), scaling (tests/scale/), filters and injury criteria (tests/injury/).
 add_subdirectory(sim)
+add_subdirectory(scale)
+add_subdirectory(injury)
 # Renderer tests (tests/render/).
 add_subdirectory(render)
 

@@ -14,7 +14,7 @@ add_executable(manikin-sim sim/main.cc)
 target_link_libraries(manikin-sim PRIVATE manikin_cli manikin::sim)
 
 add_executable(manikin-injury injury/main.cc)
-target_link_libraries(manikin-injury PRIVATE manikin_cli manikin::sim)
+target_link_libraries(manikin-injury PRIVATE manikin_cli manikin::injury)
 
 add_executable(manikin-render render/main.cc)
 target_link_libraries(manikin-render PRIVATE manikin_cli manikin::render)
@@ -23,4 +23,4 @@ add_executable(manikin-jntpos jntpos/main.cc)
 target_link_libraries(manikin-jntpos PRIVATE manikin_cli)
 
 add_executable(manikin-scale scale/main.cc)
-target_link_libraries(manikin-scale PRIVATE manikin_cli manikin::sim)
+target_link_libraries(manikin-scale PRIVATE manikin_cli manikin::scale)

@@ -851,12 +851,12 @@ std::vector<ElementSpec> BuildSchema() {
   injury("INJURY.NIJ", "Neck injury predictor Nij for one load case",
          {force, torque, side,
           Enum("LOAD_CASE", "NTE|NTF|NCE|NCF", "Tension/compression with extension/flexion").Required(),
-          Str("INTERCEPTS", "Row of the Nij intercept table (sim/data/nij_intercepts.csv)").Default("hybrid3_50m"),
+          Str("INTERCEPTS", "Row of the Nij intercept table (injury/data/nij_intercepts.csv)").Default("hybrid3_50m"),
           Real("CONDYLE_OFFSET", "m", "Height of the occipital condyles above the load cell").Default("0")});
   injury("INJURY.NKM", "Neck criterion Nkm (rear impact) for one load case",
          {force, torque, side,
           Enum("LOAD_CASE", "NFA|NEA|NFP|NEP", "Flexion/extension with anterior/posterior shear").Required(),
-          Str("INTERCEPTS", "Row of the Nkm intercept table (sim/data/nkm_intercepts.csv)").Default("human_50m"),
+          Str("INTERCEPTS", "Row of the Nkm intercept table (injury/data/nkm_intercepts.csv)").Default("human_50m"),
           Real("CONDYLE_OFFSET", "m", "Height of the occipital condyles above the load cell").Default("0")});
   injury("INJURY.NIC", "Neck injury criterion NIC for rear impacts",
          {Ref("OUTPUT_ACC_T1", kRefOutputBody, "Linear acceleration output of T1 (its X component)").Required(),
@@ -868,7 +868,7 @@ std::vector<ElementSpec> BuildSchema() {
   injury("INJURY.FNIC", "Neck tension, shear or extension bending against an R94 limit",
          {force, torque, side,
           Enum("COMPONENT", "TENSION|SHEAR|BENDING", "Neck load").Required(),
-          Str("LIMIT_CURVE", "Limit curve of sim/data/limit_curves.csv (default: R94's tension, shear or "
+          Str("LIMIT_CURVE", "Limit curve of injury/data/limit_curves.csv (default: R94's tension, shear or "
                              "extension-moment limit)"),
           Real("CONDYLE_OFFSET", "m", "Height of the occipital condyles above the load cell").Default("0")});
   injury("INJURY.CTI", "Combined thoracic index",
@@ -876,10 +876,10 @@ std::vector<ElementSpec> BuildSchema() {
               .Required(),
           Ref("OUTPUT_DISP", kRefOutputBodyRel, "Output between the points whose approach is the deflection")
               .Required(),
-          Str("INTERCEPTS", "Row of the CTI intercept table (sim/data/cti_intercepts.csv)").Default("hybrid3_50m")});
+          Str("INTERCEPTS", "Row of the CTI intercept table (injury/data/cti_intercepts.csv)").Default("hybrid3_50m")});
   injury("INJURY.FFC", "Femur force criterion: peak axial compression",
          {force, side,
-          Str("LIMIT_CURVE", "Time-at-level curve of sim/data/limit_curves.csv").Default("r94_femur_compression")});
+          Str("LIMIT_CURVE", "Time-at-level curve of injury/data/limit_curves.csv").Default("r94_femur_compression")});
 
   // ---------------------------------------------------------------- Belts
   s.push_back({.name = "BELT",

@@ -21,13 +21,17 @@
 #include "manikin/core/rotation.h"
 #include "manikin/core/text.h"
 #include "manikin/sim/compile.h"
-#include "manikin/sim/criteria.h"
+#include "manikin/injury/criteria.h"
 #include "manikin/sim/dynamics.h"
-#include "manikin/sim/filter.h"
-#include "manikin/sim/injury.h"
+#include "manikin/injury/filter.h"
+#include "manikin/injury/injury.h"
 #include "manikin/sim/joint_coordinates.h"
 
 namespace manikin::sim::compile_detail {
+
+using injury::CfcClassOf;
+using injury::CfcCoefficients;
+using injury::ResolveTableKey;
 
 // Reads numbers quietly: the checker has reported malformed values already.
 inline std::optional<std::vector<double>> Numbers(const DeckIndex& ix, ElementIndex e,

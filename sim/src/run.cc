@@ -16,12 +16,35 @@
 #include "manikin/core/deck_writer.h"
 #include "manikin/core/kinematics_file.h"
 #include "manikin/core/time_history.h"
-#include "manikin/sim/injury.h"
+#include "manikin/injury/injury.h"
 #include "manikin/sim/joint_coordinates.h"
 
 namespace manikin::sim {
 
 namespace {
+
+using injury::CfcFilterOptions;
+using injury::EvaluateInjury;
+using injury::InjuryOutcome;
+using injury::InjurySignal;
+using injury::PeakValue;
+using injury::Resample;
+using injury::WritePeakFiles;
+
+// The filter settings of recorded channels, for injury::FilterChannels.
+std::vector<injury::ChannelFilter> FilterSettings(const std::vector<Channel>& channels) {
+  std::vector<injury::ChannelFilter> out;
+  out.reserve(channels.size());
+  for (const Channel& c : channels) out.push_back({c.column, c.cfc, c.resultant_of_previous});
+  return out;
+}
+
+std::vector<std::vector<double>> FilterChannels(const std::vector<Channel>& channels,
+                                                const std::vector<std::vector<double>>& raw,
+                                                std::span<const double> time,
+                                                const CfcFilterOptions& options) {
+  return injury::FilterChannels(FilterSettings(channels), raw, time, options);
+}
 
 // Writes every line to the log file and to the caller's stream.
 class Log {

@@ -4,13 +4,11 @@ add_executable(manikin_sim_tests
   contact_test.cc
   dynamics_test.cc
   injury_run_test.cc
-  injury_test.cc
   integrate_test.cc
   jntpos_import_test.cc
   motion_test.cc
   restraint_test.cc
   run_test.cc
-  scale_test.cc
   summary_test.cc
 )
 target_link_libraries(manikin_sim_tests PRIVATE manikin::sim GTest::gtest_main)

@@ -12,13 +12,21 @@
 
 #include "deck_test_util.h"
 #include "manikin/core/time_history.h"
-#include "manikin/sim/criteria.h"
-#include "manikin/sim/injury.h"
+#include "manikin/injury/criteria.h"
+#include "manikin/injury/injury.h"
 #include "manikin/sim/run.h"
 
 namespace manikin::sim {
 namespace {
 
+using injury::CtiIntercepts;
+using injury::FindCtiIntercepts;
+using injury::FindNijIntercepts;
+using injury::kStandardGravity;
+using injury::NijIntercepts;
+using injury::ParsePeakCsv;
+using injury::PeakValue;
+using injury::ReadPeakCsv;
 using testing::CompileText;
 using testing::Lines;
 

@@ -1,6 +1,6 @@
 // manikin-injury: injury criteria from a time-history file that need not come from a
 // Manikin run (docs/tools/manikin-injury.md). The criteria are those manikin-sim
-// evaluates for INJURY.* elements, through the same code (manikin/sim/injury.h).
+// evaluates for INJURY.* elements, through the same code (manikin/injury/injury.h).
 
 #include <algorithm>
 #include <cmath>
@@ -16,14 +16,14 @@
 #include "cli.h"
 #include "manikin/core/output_file.h"
 #include "manikin/core/time_history.h"
-#include "manikin/sim/criteria.h"
-#include "manikin/sim/filter.h"
-#include "manikin/sim/injury.h"
+#include "manikin/injury/criteria.h"
+#include "manikin/injury/filter.h"
+#include "manikin/injury/injury.h"
 
 namespace {
 
 using namespace manikin;
-using namespace manikin::sim;
+using namespace manikin::injury;
 
 constexpr const char* kUsage = R"(usage: manikin-injury FILE --criterion LIST [inputs] [options]
 
@@ -156,11 +156,11 @@ InjurySignal MakeSignal(const SignalTable& table, const Options& o, const std::s
   if (cfc < 0)
     throw std::invalid_argument("filter '" + filter +
                                 "' is not CFC60, CFC180, CFC600, CFC1000 or NONE");
-  std::vector<Channel> channels;
+  std::vector<ChannelFilter> channels;
   std::vector<std::vector<double>> raw;
   static const char* kComp[4] = {"X", "Y", "Z", "R"};
   for (size_t k = 0; k < names.size(); ++k) {
-    Channel c;
+    ChannelFilter c;
     c.column = {it->second, names.size() == 3 ? kComp[k] : "R", "", filter};
     c.cfc = cfc;
     channels.push_back(c);
@@ -178,7 +178,7 @@ InjurySignal MakeSignal(const SignalTable& table, const Options& o, const std::s
     }
   }
   if (names.size() == 3) {
-    Channel r = channels.back();
+    ChannelFilter r = channels.back();
     r.column.component = "R";
     r.resultant_of_previous = true;
     channels.push_back(r);
@@ -196,7 +196,7 @@ InjurySignal MakeSignal(const SignalTable& table, const Options& o, const std::s
 }
 
 // The Injury descriptions and the signals of one command-line criterion (NIJ, NKM: four).
-std::vector<std::pair<Injury, std::vector<InjurySignal>>> Build(const std::string& criterion,
+std::vector<std::pair<Criterion, std::vector<InjurySignal>>> Build(const std::string& criterion,
                                                                 const SignalTable& table,
                                                                 const Options& o) {
   auto acc = [&](size_t need) { return MakeSignal(table, o, "--acc", 1.0, o.filter, need); };
@@ -211,11 +211,11 @@ std::vector<std::pair<Injury, std::vector<InjurySignal>>> Build(const std::strin
     return MakeSignal(table, o, "--moment", 1.0,
                       o.moment_filter.empty() ? o.filter : o.moment_filter, 3);
   };
-  Injury inj;
+  Criterion inj;
   inj.name = criterion;
-  std::vector<std::pair<Injury, std::vector<InjurySignal>>> out;
+  std::vector<std::pair<Criterion, std::vector<InjurySignal>>> out;
   auto add = [&](InjuryKind kind, const char* element, std::vector<InjurySignal> in) {
-    Injury one = inj;
+    Criterion one = inj;
     one.kind = kind;
     one.element = element;
     ResolveTableKey(one);  // the default row, and a clear error for an unknown one

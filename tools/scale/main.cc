@@ -11,7 +11,7 @@
 #include "manikin/core/check.h"
 #include "manikin/core/deck_reader.h"
 #include "manikin/core/deck_writer.h"
-#include "manikin/sim/scale.h"
+#include "manikin/scale/scale.h"
 
 namespace {
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "manikin/core/time_history.h"
+#include "manikin/injury/injury.h"
 #include "manikin/sim/elements.h"
 
 namespace manikin::sim {
@@ -49,49 +50,22 @@ struct Channel {
 // One time-history file: <base>.<family>.csv in the run directory.
 struct OutputFileSpec {
   std::string base;  // FILENAME of the TIME_HISTORY_* element, or the deck's stem
-  std::string
-      family;  // lps lds lvl lac aps avl aac rds dvl rac frc trq jps jvl jac rtf rtt sns swi cntfrc
+  // lps lds lvl lac aps avl aac rds dvl rac frc trq jps jvl jac rtf rtt sns swi cntfrc
+  std::string family;
   std::vector<Channel> channels;
   std::string file_name() const { return base + "." + family + ".csv"; }
 };
 
-enum class InjuryKind {
-  kHic,
-  kContiguous3ms,
-  kCumulative3ms,
-  kVc,
-  kLoadCell,
-  kNij,
-  kNkm,
-  kNic,
-  kFnic,
-  kCti,
-  kFfc
-};
-
-// One INJURY.* element, compiled: the signals it reads (each the channels of one OUTPUT_*
-// element, recorded for it whether or not a TIME_HISTORY file lists that output, with the
-// output's FILTER and EXTENDED_SAMPLING) and its parameters.
-struct Injury {
-  std::string name;
-  std::string element;  // "INJURY.HIC", ...
-  SourceLoc loc;
-  InjuryKind kind = InjuryKind::kHic;
-  // Per kind: HIC, 3 ms: {acceleration}; VC: {distance}; LOAD_CELL: {load}; NIJ, NKM, FNIC:
-  // {force, torque}; FFC: {force}; NIC: {T1 acceleration, head acceleration}; CTI:
-  // {acceleration, distance}. Vector signals have four channels X Y Z R, distances one.
+// One INJURY.* element, compiled: the criterion and its parameters (manikin::injury), and
+// the signals it reads — each the channels of one OUTPUT_* element, recorded for it whether
+// or not a TIME_HISTORY file lists that output, with the output's FILTER and
+// EXTENDED_SAMPLING. Per kind: HIC, 3 ms: {acceleration}; VC: {distance}; LOAD_CELL:
+// {load}; NIJ, NKM, FNIC: {force, torque}; FFC: {force}; NIC: {T1 acceleration, head
+// acceleration}; CTI: {acceleration, distance}. Vector signals have four channels X Y Z R,
+// distances one.
+struct Injury : injury::Criterion {
   std::vector<std::vector<Channel>> inputs;
-  std::vector<std::string> input_names;  // the OUTPUT_* elements' names
-  int component = 3;                     // LOAD_CELL: 0..3 X Y Z R
-  std::string option;                    // NIJ/NKM LOAD_CASE, FNIC COMPONENT
-  std::string table_key;                 // INTERCEPTS or LIMIT_CURVE
-  double window = 0.036;                 // [s] HIC
-  double chest_depth = 0.0;              // [m] VC
-  double scale = 1.0;                    // [-] VC
-  double deform_const = 1.0;             // [-] VC
-  double condyle_offset = 0.0;           // [m] NIJ, NKM, FNIC
-  double time_end = 0.0;                 // [s] NIC (0: the whole run)
-  double length = 0.2;                   // [m] NIC
 };
+using injury::InjuryKind;
 
 }  // namespace manikin::sim

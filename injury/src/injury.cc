@@ -1,6 +1,6 @@
 // Filtering of recorded channels, the INJURY.* criteria and the PEAK file (injury.h).
 
-#include "manikin/sim/injury.h"
+#include "manikin/injury/injury.h"
 
 #include <algorithm>
 #include <array>
@@ -14,9 +14,9 @@
 
 #include "manikin/core/deck_writer.h"
 #include "manikin/core/output_file.h"
-#include "manikin/sim/criteria.h"
+#include "manikin/injury/criteria.h"
 
-namespace manikin::sim {
+namespace manikin::injury {
 
 namespace {
 
@@ -82,7 +82,7 @@ std::vector<double> Resample(std::span<const double> from, std::span<const doubl
   return y;
 }
 
-std::vector<std::vector<double>> FilterChannels(const std::vector<Channel>& channels,
+std::vector<std::vector<double>> FilterChannels(const std::vector<ChannelFilter>& channels,
                                                 const std::vector<std::vector<double>>& raw,
                                                 std::span<const double> time,
                                                 const CfcFilterOptions& options) {
@@ -110,7 +110,7 @@ std::vector<std::vector<double>> FilterChannels(const std::vector<Channel>& chan
   return out;
 }
 
-void ResolveTableKey(Injury& inj) {
+void ResolveTableKey(Criterion& inj) {
   std::string& key = inj.table_key;
   switch (inj.kind) {
     case InjuryKind::kNij:
@@ -142,7 +142,7 @@ void ResolveTableKey(Injury& inj) {
   }
 }
 
-InjuryOutcome EvaluateInjury(const Injury& inj, const std::vector<InjurySignal>& given) {
+InjuryOutcome EvaluateInjury(const Criterion& inj, const std::vector<InjurySignal>& given) {
   InjuryOutcome o;
   PeakValue& p = o.peak;
   p.criterion = inj.name;
@@ -677,4 +677,4 @@ std::string WritePeakFiles(const std::string& text_path, const std::string& csv_
       {{text_path, FormatPeakText(title, peaks)}, {csv_path, FormatPeakCsv(title, peaks)}});
 }
 
-}  // namespace manikin::sim
+}  // namespace manikin::injury

@@ -12,13 +12,56 @@
 #include <vector>
 
 #include "manikin/core/time_history.h"
-#include "manikin/sim/filter.h"
-#include "manikin/sim/output.h"
+#include "manikin/core/diagnostics.h"
+#include "manikin/injury/filter.h"
 
-namespace manikin::sim {
+namespace manikin::injury {
 
 inline constexpr double kStandardGravity =
     9.80665;  // [m/s^2] ISO 80000-3; 1 g for HIC and the 3 ms criteria
+
+enum class InjuryKind {
+  kHic,
+  kContiguous3ms,
+  kCumulative3ms,
+  kVc,
+  kLoadCell,
+  kNij,
+  kNkm,
+  kNic,
+  kFnic,
+  kCti,
+  kFfc
+};
+
+// One injury criterion as an INJURY.* element or manikin-injury's command line gives it:
+// which criterion, its parameters, and the names of the signals it reads (in the order
+// EvaluateInjury takes them).
+struct Criterion {
+  std::string name;
+  std::string element;  // "INJURY.HIC", ...
+  SourceLoc loc;
+  InjuryKind kind = InjuryKind::kHic;
+  std::vector<std::string> input_names;  // the OUTPUT_* elements' names
+  int component = 3;                     // LOAD_CELL: 0..3 X Y Z R
+  std::string option;                    // NIJ/NKM LOAD_CASE, FNIC COMPONENT
+  std::string table_key;                 // INTERCEPTS or LIMIT_CURVE
+  double window = 0.036;                 // [s] HIC
+  double chest_depth = 0.0;              // [m] VC
+  double scale = 1.0;                    // [-] VC
+  double deform_const = 1.0;             // [-] VC
+  double condyle_offset = 0.0;           // [m] NIJ, NKM, FNIC
+  double time_end = 0.0;                 // [s] NIC (0: the whole run)
+  double length = 0.2;                   // [m] NIC
+};
+
+// The filter of one recorded channel: its column (for messages), its SAE J211 class (0:
+// unfiltered), and whether it is the resultant of the three channels before it.
+struct ChannelFilter {
+  TimeHistoryColumn column;
+  int cfc = 0;
+  bool resultant_of_previous = false;
+};
 
 // x sampled at the times `from`, linearly interpolated at the times `to` (exact where a
 // time of `to` is one of `from`; held constant beyond the ends).
@@ -30,7 +73,7 @@ std::vector<double> Resample(std::span<const double> from, std::span<const doubl
 // by the norm of its three (filtered) components. Other unfiltered channels are copied. Throws
 // std::invalid_argument when a filtered channel's grid is not uniform or too coarse for its
 // class, naming the channel.
-std::vector<std::vector<double>> FilterChannels(const std::vector<Channel>& channels,
+std::vector<std::vector<double>> FilterChannels(const std::vector<ChannelFilter>& channels,
                                                 const std::vector<std::vector<double>>& raw,
                                                 std::span<const double> time,
                                                 const CfcFilterOptions& options);
@@ -72,12 +115,12 @@ struct InjuryOutcome {
 // `option`; FFC: R94's femur curve) and checks that the row exists. Throws
 // std::invalid_argument naming the known rows when it does not. Criteria without a table
 // are left alone.
-void ResolveTableKey(Injury& injury);
+void ResolveTableKey(Criterion& injury);
 
 // Evaluates `injury` on its filtered inputs (as many as Injury::inputs describes, in that
 // order). Throws std::invalid_argument with the criterion's name when the signals do not
 // suit it (too short for a window, not uniform, not finite).
-InjuryOutcome EvaluateInjury(const Injury& injury, const std::vector<InjurySignal>& inputs);
+InjuryOutcome EvaluateInjury(const Criterion& injury, const std::vector<InjurySignal>& inputs);
 
 // The PEAK file: readable text (<run>.peak) and CSV (<run>.peak.csv). `title` is the
 // run's or the input file's name. Each is written to a temporary file and renamed, so a
@@ -139,4 +182,4 @@ double ColumnUnitFactor(const SignalTable& table, size_t column, Quantity q,
 std::vector<PeakValue> ReadPeakCsv(const std::string& path);
 std::vector<PeakValue> ParsePeakCsv(const std::string& text, const std::string& file_name);
 
-}  // namespace manikin::sim
+}  // namespace manikin::injury

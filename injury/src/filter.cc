@@ -1,4 +1,4 @@
-#include "manikin/sim/filter.h"
+#include "manikin/injury/filter.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "manikin/core/output_file.h"
 
-namespace manikin::sim {
+namespace manikin::injury {
 
 namespace {
 
@@ -88,4 +88,4 @@ std::vector<double> FilterCfc(std::span<const double> x, double dt, double cfc,
           y.begin() + static_cast<std::ptrdiff_t>(n + x.size())};
 }
 
-}  // namespace manikin::sim
+}  // namespace manikin::injury

@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-namespace manikin::sim {
+namespace manikin::injury {
 
 // A criterion's value and, where it has one, the interval that gives it [s].
 struct CriterionResult {
@@ -61,8 +61,8 @@ CriterionResult CalcViscousCriterion(std::span<const double> time,
                                      std::vector<double>* history = nullptr);
 
 // The critical intercepts of a force-moment interaction criterion (Nij, Nkm) for one
-// occupant: sim/data/nij_intercepts.csv (force = axial: positive tension, negative
-// compression) and sim/data/nkm_intercepts.csv (force = shear: positive anterior, negative
+// occupant: injury/data/nij_intercepts.csv (force = axial: positive tension, negative
+// compression) and injury/data/nkm_intercepts.csv (force = shear: positive anterior, negative
 // posterior). Moments: positive flexion, negative extension.
 struct NeckIntercepts {
   std::string occupant;         // e.g. hybrid3_50m
@@ -74,7 +74,7 @@ struct NeckIntercepts {
 };
 using NijIntercepts = NeckIntercepts;
 
-// The intercept tables embedded from sim/data, in file order.
+// The intercept tables embedded from injury/data, in file order.
 const std::vector<NeckIntercepts>& NijInterceptTable();
 const std::vector<NeckIntercepts>& NkmInterceptTable();
 // The row of `occupant`; throws std::invalid_argument naming the known ones when absent.
@@ -131,7 +131,7 @@ CriterionResult CalcNic(std::span<const double> time, std::span<const double> a_
 CriterionResult CalcTimeAtLevel(std::span<const double> time, std::span<const double> value,
                                 const std::vector<std::pair<double, double>>& limit_curve);
 
-// A limit curve of sim/data/limit_curves.csv (e.g. "r94_neck_tension"): (duration [s],
+// A limit curve of injury/data/limit_curves.csv (e.g. "r94_neck_tension"): (duration [s],
 // level [unit]) points in order, the unit of the levels ("N", "N*m") and the source of its
 // breakpoints.
 struct LimitCurve {
@@ -144,7 +144,7 @@ const std::vector<LimitCurve>& LimitCurveTable();
 // Throws std::invalid_argument naming the known curves when `name` is not one.
 const LimitCurve& FindLimitCurve(const std::string& name);
 
-// The intercepts of the combined thoracic index for one occupant (sim/data/cti_intercepts.csv).
+// The intercepts of the combined thoracic index for one occupant (injury/data/cti_intercepts.csv).
 struct CtiIntercepts {
   std::string occupant;
   double acceleration_g = 0.0;  // [g] A_int
@@ -163,4 +163,4 @@ const CtiIntercepts& FindCtiIntercepts(const std::string& occupant);
 CriterionResult CalcCti(std::span<const double> time, std::span<const double> acceleration_g,
                         std::span<const double> deflection, const CtiIntercepts& intercepts);
 
-}  // namespace manikin::sim
+}  // namespace manikin::injury

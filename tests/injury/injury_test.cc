@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "manikin/sim/criteria.h"
-#include "manikin/sim/filter.h"
-#include "manikin/sim/injury.h"
+#include "manikin/injury/criteria.h"
+#include "manikin/injury/filter.h"
+#include "manikin/injury/injury.h"
 
-namespace manikin::sim {
+namespace manikin::injury {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -383,7 +383,7 @@ TEST(FilterChannelsTest, ResultantOfFilteredComponents) {
         raw[3].push_back(std::hypot(x, y));
     raw[4].push_back(x);
   }
-  std::vector<Channel> ch(5);
+  std::vector<ChannelFilter> ch(5);
   const char* comp[4] = {"X", "Y", "Z", "R"};
   for (int k = 0; k < 4; ++k) ch[k].column = {"a", comp[k], "m/s^2", "CFC180"}, ch[k].cfc = 180;
   ch[3].resultant_of_previous = true;
@@ -421,14 +421,14 @@ TEST(EvaluateInjuryTest, NeckCriteriaOnConstantLoads) {
       "F", "NONE", "N", t, {constant(200), constant(0), constant(1500), constant(0)}};
   InjurySignal torque{
       "M", "NONE", "N*m", t, {constant(0), constant(-20), constant(0), constant(0)}};
-  Injury nkm{.name = "NEA_inj", .element = "INJURY.NKM", .kind = InjuryKind::kNkm};
+  Criterion nkm{.name = "NEA_inj", .element = "INJURY.NKM", .kind = InjuryKind::kNkm};
   nkm.option = "NEA", nkm.table_key = "human_50m", nkm.condyle_offset = 0.01;
   const NeckIntercepts& k = FindNkmIntercepts("human_50m");
   // At the condyles My = -20 - 0.01 * 200 = -22 N*m: extension with anterior shear.
   EXPECT_NEAR(EvaluateInjury(nkm, {force, torque}).peak.value,
               200 / k.force_positive + 22 / k.extension, 1e-12);
 
-  Injury fnic{.name = "FNICTension_inj", .element = "INJURY.FNIC", .kind = InjuryKind::kFnic};
+  Criterion fnic{.name = "FNICTension_inj", .element = "INJURY.FNIC", .kind = InjuryKind::kFnic};
   fnic.option = "TENSION", fnic.table_key = "r94_neck_tension";
   // 1500 N held for the whole 0.1 s: past the curve's end (1100 N from 60 ms), so the
   // ratio is 1500 / 1100 at durations beyond 60 ms.
@@ -442,7 +442,7 @@ TEST(EvaluateInjuryTest, NeckCriteriaOnConstantLoads) {
   EXPECT_NEAR(EvaluateInjury(fnic, {force, torque}).peak.value, 22.0 / 57.0, 1e-12);
   EXPECT_EQ(FindLimitCurve("r94_neck_extension").unit, "N*m");
 
-  Injury cell{
+  Criterion cell{
       .name = "FZ", .element = "INJURY.LOAD_CELL", .kind = InjuryKind::kLoadCell, .component = 2};
   EXPECT_EQ(EvaluateInjury(cell, {force}).peak.value, 1500);
   EXPECT_EQ(EvaluateInjury(cell, {force}).peak.unit, "N");
@@ -450,13 +450,13 @@ TEST(EvaluateInjuryTest, NeckCriteriaOnConstantLoads) {
   // NIC of a constant relative acceleration a: NIC(t) = 0.2 a + (a t)^2, largest at t_end.
   InjurySignal t1{"T1", "NONE", "m/s^2", t, {constant(30)}},
       head{"H", "NONE", "m/s^2", t, {constant(10)}};
-  Injury nic{.name = "NIC", .element = "INJURY.NIC", .kind = InjuryKind::kNic};
+  Criterion nic{.name = "NIC", .element = "INJURY.NIC", .kind = InjuryKind::kNic};
   nic.time_end = 0.05;
   const InjuryOutcome n = EvaluateInjury(nic, {t1, head});
   EXPECT_NEAR(n.peak.value, 0.2 * 20 + (20 * 0.05) * (20 * 0.05), 1e-9);
   EXPECT_NEAR(n.peak.t1, 0.05, 1e-12);
   // A signal too short for its window names the criterion.
-  Injury con{
+  Criterion con{
       .name = "Con3ms", .element = "INJURY.CONTIGUOUS_3MS", .kind = InjuryKind::kContiguous3ms};
   InjurySignal brief{"A", "NONE", "m/s^2", {0.0, 1e-3}, {{1.0, 1.0}}};
   try {
@@ -551,4 +551,4 @@ TEST(SignalTableTest, UnitsOfColumns) {
 }
 
 }  // namespace
-}  // namespace manikin::sim
+}  // namespace manikin::injury

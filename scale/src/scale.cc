@@ -21,7 +21,7 @@
 #include "manikin/sim/compile.h"
 #include "manikin/sim/dynamics.h"
 #include "manikin/sim/model.h"
-#include "manikin/sim/scale.h"
+#include "manikin/scale/scale.h"
 #include "scale_internal.h"
 
 namespace manikin::scale {

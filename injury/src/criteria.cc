@@ -1,4 +1,4 @@
-#include "manikin/sim/criteria.h"
+#include "manikin/injury/criteria.h"
 
 #include <algorithm>
 #include <array>
@@ -10,7 +10,7 @@
 
 #include "manikin/core/output_file.h"
 
-namespace manikin::sim {
+namespace manikin::injury {
 
 namespace {
 
@@ -194,7 +194,7 @@ CriterionResult CalcTimeAtLevel(std::span<const double> t, std::span<const doubl
   return best;
 }
 
-extern const char* const kNijInterceptsCsv;  // injury_data.cc, generated from sim/data
+extern const char* const kNijInterceptsCsv;  // injury_data.cc, generated from injury/data
 extern const char* const kNkmInterceptsCsv;
 
 namespace {
@@ -372,4 +372,4 @@ NkmResult CalcNkm(std::span<const double> t, std::span<const double> fx, std::sp
   return {q[0], q[1], q[2], q[3]};  // NFA, NEA, NFP, NEP
 }
 
-}  // namespace manikin::sim
+}  // namespace manikin::injury

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "manikin/core/time_history.h"
-#include "manikin/sim/scale.h"
+#include "manikin/scale/scale.h"
 #include "scale_internal.h"
 
 namespace manikin::scale {

@@ -11,7 +11,7 @@
 #include "manikin/core/number.h"
 #include "manikin/core/text.h"
 #include "manikin/core/time_history.h"
-#include "manikin/sim/scale.h"
+#include "manikin/scale/scale.h"
 #include "scale_internal.h"
 
 namespace manikin::scale {

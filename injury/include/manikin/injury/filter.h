@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-namespace manikin::sim {
+namespace manikin::injury {
 
 inline constexpr double kCfcDesignConstantJ211 = 2.0775;  // SAE J211/1 (2014) Appendix C
 inline constexpr double kCfcDesignConstantIso6487 = 1.25 * 5.0 / 3.0;  // ISO 6487 (2015) Annex A
@@ -52,4 +52,4 @@ std::vector<double> FilterCfc(std::span<const double> x, double dt, double cfc,
 // The combined (forward and backward) gain of the digital filter at frequency f [Hz].
 double CfcGain(double f, double cfc, double dt, double design_constant = kCfcDesignConstantJ211);
 
-}  // namespace manikin::sim
+}  // namespace manikin::injury

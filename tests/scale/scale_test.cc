@@ -16,7 +16,7 @@
 #include "manikin/core/check.h"
 #include "manikin/core/deck_index.h"
 #include "manikin/core/deck_writer.h"
-#include "manikin/sim/scale.h"
+#include "manikin/scale/scale.h"
 #include "manikin/sim/step.h"
 
 namespace manikin::scale {

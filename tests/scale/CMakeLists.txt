@@ -1,0 +1,5 @@
+add_executable(manikin_scale_tests scale_test.cc)
+target_link_libraries(manikin_scale_tests PRIVATE manikin::scale manikin::sim GTest::gtest_main)
+target_compile_definitions(manikin_scale_tests PRIVATE MANIKIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(manikin_scale_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS sanitize)
+target_include_directories(manikin_scale_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/sim)
