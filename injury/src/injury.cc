@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -353,52 +355,59 @@ std::string FormatPeakText(const std::string& title, const std::vector<PeakValue
   return o.str();
 }
 
-std::vector<PeakValue> ParsePeakCsv(const std::string& text, const std::string& file_name) {
+std::optional<std::vector<PeakValue>> ParsePeakCsv(const std::string& text,
+                                                   const std::string& file_name,
+                                                   Diagnostics& diag) {
   std::vector<PeakValue> peaks;
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
   bool header = false;
-  auto fail = [&](const std::string& why) {
-    throw std::invalid_argument(file_name + ":" + std::to_string(line_no) + ": " + why);
-  };
-  auto number = [&](const std::string& cell, const char* what) {
-    if (cell == "nan") return std::nan("");
-    try {
-      size_t used = 0;
-      const double v = std::stod(cell, &used);
-      if (used == cell.size()) return v;
-    } catch (const std::exception&) {
+  const int errors_before = diag.error_count();
+  auto fail = [&](const std::string& why) { diag.Error({file_name, line_no}, why); };
+  auto number = [&](const std::string& cell, const char* what, double& v) {
+    if (cell == "nan") {
+      v = std::nan("");
+      return true;
     }
+    char* end = nullptr;
+    v = std::strtod(cell.c_str(), &end);
+    if (!cell.empty() && *end == '\0') return true;
     fail(std::string(what) + " '" + cell + "' is not a number");
-    return 0.0;
+    return false;
   };
-  while (std::getline(in, line)) {
+  while (std::getline(in, line) && diag.error_count() == errors_before) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line_no == 1 && line.rfind("# manikin peak 1", 0) != 0)
+    if (line_no == 1 && line.rfind("# manikin peak 1", 0) != 0) {
       fail("not a Manikin PEAK file (no '# manikin peak 1' line)");
+      break;
+    }
     if (line.empty() || line[0] == '#') continue;
     std::vector<std::string> f;
-    if (std::string why = SplitCsvCells(line, f); !why.empty()) fail(why);
-    if (f.size() != 8) fail("expected 8 cells, found " + std::to_string(f.size()));
-    if (!header) {
+    if (std::string why = SplitCsvCells(line, f); !why.empty()) {
+      fail(why);
+    } else if (f.size() != 8) {
+      fail("expected 8 cells, found " + std::to_string(f.size()));
+    } else if (!header) {
       if (f[0] != "criterion") fail("expected the header row 'criterion,element,value,...'");
       header = true;
-      continue;
+    } else {
+      PeakValue p{.criterion = f[0], .element = f[1], .unit = f[3]};
+      p.has_times = !f[4].empty();
+      if (!number(f[2], "value", p.value)) break;
+      if (p.has_times && (!number(f[4], "t1", p.t1) || !number(f[5], "t2", p.t2))) break;
+      p.inputs = f[6];
+      p.note = f[7];
+      peaks.push_back(std::move(p));
     }
-    PeakValue p{.criterion = f[0], .element = f[1], .value = number(f[2], "value"), .unit = f[3]};
-    p.has_times = !f[4].empty();
-    if (p.has_times) p.t1 = number(f[4], "t1"), p.t2 = number(f[5], "t2");
-    p.inputs = f[6];
-    p.note = f[7];
-    peaks.push_back(std::move(p));
   }
-  if (!header) throw std::invalid_argument(file_name + ": no header row");
+  if (diag.error_count() == errors_before && !header) diag.Error({file_name}, "no header row");
+  if (diag.error_count() > errors_before) return std::nullopt;
   return peaks;
 }
 
-size_t SignalTable::Find(const std::string& name) const {
+std::optional<size_t> SignalTable::FindColumn(const std::string& name) const {
   if (name.size() > 1 && name[0] == '#') {
     char* end = nullptr;
     const long k = std::strtol(name.c_str() + 1, &end, 10);
@@ -408,138 +417,224 @@ size_t SignalTable::Find(const std::string& name) const {
   for (size_t i = 0; i < names.size(); ++i) {
     if (names[i] == name) return i;
   }
+  return std::nullopt;
+}
+
+std::string SignalTable::ColumnList() const {
   std::string known;
   for (size_t i = 0; i < names.size() && i < 12; ++i) known += (i ? ", " : "") + names[i];
   if (names.size() > 12) known += ", ... (" + std::to_string(names.size()) + " in all)";
-  throw std::invalid_argument(path + ": no column '" + name + "' (columns: " + known + ")");
+  return known;
 }
 
-SignalTable ParseSignalTable(const std::string& text, const std::string& path,
-                             const std::string& time_column) {
-  SignalTable table;
-  table.path = path;
-  if (text.rfind("# manikin time-history", 0) == 0) {
-    const ReadResult<TimeHistory> h = ReadTimeHistoryText(text, path);
-    if (!h.ok()) throw std::invalid_argument(h.error());
-    for (const TimeHistoryColumn& c : h.value->columns) {
-      table.names.push_back(c.component.empty() ? c.signal : c.signal + ":" + c.component);
-      table.units.push_back(c.unit);
-    }
-    table.time = h.value->time;
-    table.time_unit = "s";  // the layout's time column
-    table.units_line = 4;   // version, signal, component, unit
-    table.columns = h.value->values;
-    if (!time_column.empty())
-      throw std::invalid_argument(
-          path +
-          ": a Manikin time history has its time in the first column; --time does not apply");
-    if (table.time.size() < 2) throw std::invalid_argument(path + ": fewer than two data rows");
-    return table;
+namespace {
+
+// Reads a plain CSV (or ';' / tab separated) signal file line by line, reporting the first
+// problem with its line and the column of the offending cell.
+class SignalTableParser {
+ public:
+  SignalTableParser(const std::string& path, const std::string& time_column, Diagnostics& diag)
+      : path_(path), time_column_(time_column), diag_(diag) {
+    table_.path = path;
   }
-  std::istringstream in(text);
-  std::string line;
-  int line_no = 0;
-  char delimiter = ',';
-  std::vector<std::string> header;
-  size_t time_index = 0;
-  bool units_possible = true;
-  std::vector<std::vector<double>> all;  // per file column
-  auto fail = [&](const std::string& why) {
-    throw std::invalid_argument(path + ":" + std::to_string(line_no) + ": " + why);
-  };
-  auto split = [&](const std::string& l) {
+
+  std::optional<SignalTable> Run(const std::string& text) {
+    std::istringstream in(text);
+    std::string line;
+    while (!failed_ && std::getline(in, line)) {
+      ++line_no_;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
+      if (header_.empty()) {
+        Header(line);
+      } else {
+        Row(line);
+      }
+    }
+    if (failed_) return std::nullopt;
+    if (header_.empty()) return Fail(0, 0, "no header row");
+    if (all_[time_index_].size() < 2) return Fail(0, 0, "fewer than two data rows");
+    table_.time = all_[time_index_];
+    for (size_t i = 0; i < header_.size(); ++i) {
+      if (i == time_index_) continue;
+      table_.names.push_back(header_[i]);
+      table_.columns.push_back(std::move(all_[i]));
+    }
+    if (table_.units.empty()) table_.units.assign(table_.names.size(), "");
+    return std::move(table_);
+  }
+
+ private:
+  // Reports `why` at the current line (line 0: the whole file) and `column` (1-based, 0:
+  // none) and stops reading.
+  std::nullopt_t Fail(int line, int column, const std::string& why) {
+    diag_.Error({path_, line, column}, why);
+    failed_ = true;
+    return std::nullopt;
+  }
+  void FailAt(size_t cell, const std::string& why) {
+    Fail(line_no_, cell < starts_.size() ? starts_[cell] + 1 : 0, why);
+  }
+
+  // The cells of `l` and the 0-based offset of each in starts_: CSV quoting for ',', the
+  // delimiter alone for ';' and tab files (spreadsheet exports), so that a decimal comma stays
+  // inside its cell and can be named.
+  std::vector<std::string> Split(const std::string& l) {
+    starts_.clear();
+    bool quoted = false;
+    starts_.push_back(0);
+    for (size_t i = 0; i < l.size(); ++i) {
+      if (l[i] == '"') quoted = !quoted;
+      if (l[i] == delimiter_ && (!quoted || delimiter_ != ','))
+        starts_.push_back(static_cast<int>(i + 1));
+    }
     std::vector<std::string> cells;
-    if (delimiter == ',') {
-      if (std::string why = SplitCsvCells(l, cells); !why.empty()) fail(why);
+    if (delimiter_ == ',') {
+      if (std::string why = SplitCsvCells(l, cells); !why.empty()) Fail(line_no_, 0, why);
       return cells;
     }
-    // ';' or tab files (spreadsheet exports) are split on the delimiter alone, so that a
-    // decimal comma stays inside its cell and can be named.
     std::istringstream cells_in(l);
-    for (std::string cell; std::getline(cells_in, cell, delimiter);) {
+    for (std::string cell; std::getline(cells_in, cell, delimiter_);) {
       cell.erase(0, cell.find_first_not_of(" \t"));
       cell.erase(cell.find_last_not_of(" \t") + 1);
       if (cell.size() >= 2 && cell.front() == '"' && cell.back() == '"')
         cell = cell.substr(1, cell.size() - 2);
       cells.push_back(cell);
     }
-    if (!l.empty() && l.back() == delimiter) cells.emplace_back();
+    if (!l.empty() && l.back() == delimiter_) cells.emplace_back();
     return cells;
-  };
-  auto parse = [](const std::string& cell, double& v) {
+  }
+
+  static bool Parse(const std::string& cell, double& v) {
     if (cell.empty()) return false;
     char* end = nullptr;
     v = std::strtod(cell.c_str(), &end);
     return *end == '\0' && std::isfinite(v);
-  };
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
-    if (header.empty()) {
-      if (line.find(',') == std::string::npos) {
-        if (line.find(';') != std::string::npos)
-          delimiter = ';';
-        else if (line.find('\t') != std::string::npos)
-          delimiter = '\t';
-      }
-      header = split(line);
-      if (header.size() < 2)
-        fail("the header names " + std::to_string(header.size()) +
-             " column(s); a time column and at least one signal are needed");
-      if (!time_column.empty()) {
-        const auto it = std::find(header.begin(), header.end(), time_column);
-        if (it == header.end()) fail("no time column '" + time_column + "' in the header");
-        time_index = static_cast<size_t>(it - header.begin());
-      }
-      all.resize(header.size());
-      continue;
+  }
+
+  // The header row: the delimiter, the column names and the time column.
+  void Header(const std::string& line) {
+    if (line.find(',') == std::string::npos) {
+      if (line.find(';') != std::string::npos)
+        delimiter_ = ';';
+      else if (line.find('\t') != std::string::npos)
+        delimiter_ = '\t';
     }
-    const std::vector<std::string> cells = split(line);
+    header_ = Split(line);
+    if (failed_) return;
+    if (header_.size() < 2) {
+      Fail(line_no_, 0,
+           "the header names " + std::to_string(header_.size()) +
+               " column(s); a time column and at least one signal are needed");
+      return;
+    }
+    if (!time_column_.empty()) {
+      const auto it = std::find(header_.begin(), header_.end(), time_column_);
+      if (it == header_.end()) {
+        Fail(line_no_, 0, "no time column '" + time_column_ + "' in the header");
+        return;
+      }
+      time_index_ = static_cast<size_t>(it - header_.begin());
+    }
+    all_.resize(header_.size());
+  }
+
+  // A data row, or the units row right under the header (a first cell that is not a number).
+  void Row(const std::string& line) {
+    const std::vector<std::string> cells = Split(line);
+    if (failed_) return;
     double v = 0;
-    if (units_possible && !cells.empty() && !parse(cells[0], v) && table.units.empty()) {
-      // A row of units under the header.
-      if (cells.size() != header.size())
-        fail(std::to_string(cells.size()) + " cells in the units row, the header has " +
-             std::to_string(header.size()));
-      for (size_t i = 0; i < cells.size(); ++i) {
-        if (i != time_index) table.units.push_back(cells[i]);
+    if (units_possible_ && !cells.empty() && !Parse(cells[0], v)) {
+      if (cells.size() != header_.size()) {
+        Fail(line_no_, 0,
+             std::to_string(cells.size()) + " cells in the units row, the header has " +
+                 std::to_string(header_.size()));
+        return;
       }
-      table.time_unit = cells[time_index];
-      table.units_line = line_no;
-      units_possible = false;
-      continue;
+      for (size_t i = 0; i < cells.size(); ++i) {
+        if (i != time_index_) table_.units.push_back(cells[i]);
+      }
+      table_.time_unit = cells[time_index_];
+      table_.units_line = line_no_;
+      units_possible_ = false;
+      return;
     }
-    units_possible = false;
-    if (cells.size() != header.size()) {
-      fail(std::to_string(cells.size()) + " cells, the header has " +
-           std::to_string(header.size()) + " columns");
+    units_possible_ = false;
+    if (cells.size() != header_.size()) {
+      Fail(line_no_, 0,
+           std::to_string(cells.size()) + " cells, the header has " +
+               std::to_string(header_.size()) + " columns");
+      return;
     }
     for (size_t i = 0; i < cells.size(); ++i) {
-      if (!parse(cells[i], v)) {
+      if (!Parse(cells[i], v)) {
         const bool comma = cells[i].find(',') != std::string::npos;
-        fail("column '" + header[i] + "': '" + cells[i] + "' is not a finite number" +
-             (comma ? " (a decimal comma? numbers are read with a decimal point: 0.5, not 0,5)"
-                    : ""));
+        FailAt(i, "column '" + header_[i] + "': '" + cells[i] + "' is not a finite number" +
+                      (comma ? " (a decimal comma? numbers are read with a decimal point: 0.5, "
+                               "not 0,5)"
+                             : ""));
+        return;
       }
-      all[i].push_back(v);
+      all_[i].push_back(v);
     }
-    const std::vector<double>& t = all[time_index];
+    const std::vector<double>& t = all_[time_index_];
     if (t.size() > 1 && !(t.back() > t[t.size() - 2])) {
-      fail("time " + cells[time_index] + " does not follow " + FormatRoundTrip(t[t.size() - 2]) +
-           "; times must increase");
+      FailAt(time_index_, "time " + cells[time_index_] + " does not follow " +
+                              FormatRoundTrip(t[t.size() - 2]) + "; times must increase");
     }
   }
-  if (header.empty()) throw std::invalid_argument(path + ": no header row");
-  if (all[time_index].size() < 2) throw std::invalid_argument(path + ": fewer than two data rows");
-  table.time = all[time_index];
-  for (size_t i = 0; i < header.size(); ++i) {
-    if (i == time_index) continue;
-    table.names.push_back(header[i]);
-    table.columns.push_back(std::move(all[i]));
+
+  const std::string& path_;
+  const std::string& time_column_;
+  Diagnostics& diag_;
+  SignalTable table_;
+  int line_no_ = 0;
+  bool failed_ = false;
+  char delimiter_ = ',';
+  std::vector<std::string> header_;
+  std::vector<int> starts_;  // 0-based offsets of the cells of the current line
+  size_t time_index_ = 0;
+  bool units_possible_ = true;
+  std::vector<std::vector<double>> all_;  // per file column
+};
+
+// A Manikin time-history file as a signal table.
+std::optional<SignalTable> ManikinSignalTable(const std::string& text, const std::string& path,
+                                              const std::string& time_column, Diagnostics& diag) {
+  const ReadResult<TimeHistory> h = ReadTimeHistoryText(text, path);
+  if (!h.ok()) {
+    diag.Error({path}, h.error());
+    return std::nullopt;
   }
-  if (table.units.empty()) table.units.assign(table.names.size(), "");
+  if (!time_column.empty()) {
+    diag.Error({path},
+               "a Manikin time history has its time in the first column; --time does not apply");
+    return std::nullopt;
+  }
+  if (h.value->time.size() < 2) {
+    diag.Error({path}, "fewer than two data rows");
+    return std::nullopt;
+  }
+  SignalTable table;
+  table.path = path;
+  for (const TimeHistoryColumn& c : h.value->columns) {
+    table.names.push_back(c.component.empty() ? c.signal : c.signal + ":" + c.component);
+    table.units.push_back(c.unit);
+  }
+  table.time = h.value->time;
+  table.time_unit = "s";  // the layout's time column
+  table.units_line = 4;   // version, signal, component, unit
+  table.columns = h.value->values;
   return table;
+}
+
+}  // namespace
+
+std::optional<SignalTable> ParseSignalTable(const std::string& text, const std::string& path,
+                                            Diagnostics& diag, const std::string& time_column) {
+  if (text.rfind("# manikin time-history", 0) == 0)
+    return ManikinSignalTable(text, path, time_column, diag);
+  return SignalTableParser(path, time_column, diag).Run(text);
 }
 
 namespace {
@@ -626,8 +721,9 @@ std::string KnownUnits(Quantity q) {
   return out;
 }
 
-double ColumnUnitFactor(const SignalTable& table, size_t column, Quantity q,
-                        const std::string& option, const std::string& option_unit) {
+std::optional<double> ColumnUnitFactor(const SignalTable& table, size_t column, Quantity q,
+                                       const std::string& option, const std::string& option_unit,
+                                       Diagnostics& diag) {
   const bool is_time = column == static_cast<size_t>(-1);
   const std::string& file_unit = is_time ? table.time_unit : table.units.at(column);
   const std::string what = is_time ? "the time column" : "column '" + table.names.at(column) + "'";
@@ -635,40 +731,55 @@ double ColumnUnitFactor(const SignalTable& table, size_t column, Quantity q,
   if (!option_unit.empty()) {
     option_factor = UnitFactorToSi(q, option_unit);
     if (!option_factor) {
-      throw std::invalid_argument(option + " '" + option_unit + "' is not " + QuantityName(q) +
-                                  " unit (" + KnownUnits(q) + ")");
+      diag.Error({}, option + " '" + option_unit + "' is not " + QuantityName(q) + " unit (" +
+                         KnownUnits(q) + ")");
+      return std::nullopt;
     }
   }
   if (file_unit.empty()) return option_factor.value_or(1.0);
-  const std::string where = table.path + ":" + std::to_string(table.units_line) + ": ";
+  const SourceLoc where{table.path, table.units_line};
   const std::optional<double> file_factor = UnitFactorToSi(q, file_unit);
   if (!file_factor) {
-    throw std::invalid_argument(where + what + ": unit '" + file_unit +
-                                "' of the units row is not " + QuantityName(q) +
-                                " unit it knows (" + KnownUnits(q) + ")");
+    diag.Error(where, what + ": unit '" + file_unit + "' of the units row is not " +
+                          QuantityName(q) + " unit it knows (" + KnownUnits(q) + ")");
+    return std::nullopt;
   }
   if (option_factor && *option_factor != *file_factor) {
-    throw std::invalid_argument(where + option + " " + option_unit +
-                                " contradicts the units row, which gives " + what + " in '" +
-                                file_unit + "' (leave " + option + " out, or correct the file)");
+    diag.Error(where, option + " " + option_unit + " contradicts the units row, which gives " +
+                          what + " in '" + file_unit + "' (leave " + option +
+                          " out, or correct the file)");
+    return std::nullopt;
   }
   return *file_factor;
 }
 
-SignalTable ReadSignalTable(const std::string& path, const std::string& time_column) {
+namespace {
+
+// The whole of a file, or nullopt with "cannot open" reported.
+std::optional<std::string> ReadWholeFile(const std::string& path, Diagnostics& diag) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::invalid_argument(path + ": cannot open");
+  if (!f) {
+    diag.Error({path}, std::string("cannot open (") + std::strerror(errno) + ")");
+    return std::nullopt;
+  }
   std::ostringstream text;
   text << f.rdbuf();
-  return ParseSignalTable(text.str(), path, time_column);
+  return text.str();
 }
 
-std::vector<PeakValue> ReadPeakCsv(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::invalid_argument(path + ": cannot open");
-  std::ostringstream text;
-  text << f.rdbuf();
-  return ParsePeakCsv(text.str(), path);
+}  // namespace
+
+std::optional<SignalTable> ReadSignalTable(const std::string& path, Diagnostics& diag,
+                                           const std::string& time_column) {
+  const std::optional<std::string> text = ReadWholeFile(path, diag);
+  if (!text) return std::nullopt;
+  return ParseSignalTable(*text, path, diag, time_column);
+}
+
+std::optional<std::vector<PeakValue>> ReadPeakCsv(const std::string& path, Diagnostics& diag) {
+  const std::optional<std::string> text = ReadWholeFile(path, diag);
+  if (!text) return std::nullopt;
+  return ParsePeakCsv(*text, path, diag);
 }
 
 std::string WritePeakFiles(const std::string& text_path, const std::string& csv_path,

@@ -23,11 +23,12 @@ void Diagnostics::SortAndUnique() {
   std::stable_sort(items_.begin(), items_.end(), [](const Diagnostic& a, const Diagnostic& b) {
     if (a.loc.file != b.loc.file) return a.loc.file < b.loc.file;
     if (a.loc.line != b.loc.line) return a.loc.line < b.loc.line;
+    if (a.loc.column != b.loc.column) return a.loc.column < b.loc.column;
     return a.severity == Severity::kError && b.severity != Severity::kError;
   });
   auto same = [](const Diagnostic& a, const Diagnostic& b) {
     return a.severity == b.severity && a.loc.file == b.loc.file && a.loc.line == b.loc.line &&
-           a.message == b.message;
+           a.loc.column == b.loc.column && a.message == b.message;
   };
   items_.erase(std::unique(items_.begin(), items_.end(), same), items_.end());
   errors_ = warnings_ = 0;
@@ -37,6 +38,7 @@ void Diagnostics::SortAndUnique() {
 std::string FormatLoc(const SourceLoc& loc) {
   std::string s = loc.file.empty() ? std::string("<input>") : loc.file;
   if (loc.line > 0) s += ":" + std::to_string(loc.line);
+  if (loc.line > 0 && loc.column > 0) s += ":" + std::to_string(loc.column);
   return s;
 }
 
@@ -85,9 +87,10 @@ void WriteDiagnosticsJson(const std::vector<Diagnostic>& items, std::ostream& ou
   for (size_t i = 0; i < items.size(); ++i) {
     const Diagnostic& d = items[i];
     out << (i ? ",\n " : "\n ") << "{\"file\": \"" << JsonEscape(d.loc.file)
-        << "\", \"line\": " << d.loc.line << ", \"severity\": \""
-        << (d.severity == Severity::kError ? "error" : "warning") << "\", \"message\": \""
-        << JsonEscape(d.message) << "\"}";
+        << "\", \"line\": " << d.loc.line;
+    if (d.loc.column > 0) out << ", \"column\": " << d.loc.column;
+    out << ", \"severity\": \"" << (d.severity == Severity::kError ? "error" : "warning")
+        << "\", \"message\": \"" << JsonEscape(d.message) << "\"}";
   }
   out << (items.empty() ? "]\n" : "\n]\n");
 }

@@ -20,11 +20,11 @@
 #include "manikin/core/output_file.h"
 #include "manikin/core/rotation.h"
 #include "manikin/core/text.h"
-#include "manikin/sim/compile.h"
 #include "manikin/injury/criteria.h"
-#include "manikin/sim/dynamics.h"
 #include "manikin/injury/filter.h"
 #include "manikin/injury/injury.h"
+#include "manikin/sim/compile.h"
+#include "manikin/sim/dynamics.h"
 #include "manikin/sim/joint_coordinates.h"
 
 namespace manikin::sim::compile_detail {

@@ -468,35 +468,66 @@ TEST(EvaluateInjuryTest, NeckCriteriaOnConstantLoads) {
   }
 }
 
+// The one diagnostic a reader reported, in compiler form ("" when it reported none).
+std::string OnlyDiagnostic(const Diagnostics& diag) {
+  if (diag.items().size() != 1)
+    return "expected one diagnostic, got " + std::to_string(diag.items().size());
+  return FormatDiagnostic(diag.items()[0]);
+}
+
+// The table `text` parses to; the test fails on any diagnostic.
+SignalTable Table(const std::string& text, const std::string& path,
+                  const std::string& time_column = "") {
+  Diagnostics diag;
+  std::optional<SignalTable> t = ParseSignalTable(text, path, diag, time_column);
+  EXPECT_TRUE(t && diag.empty()) << (diag.empty() ? "" : FormatDiagnostic(diag.items()[0]));
+  return t ? *t : SignalTable{};
+}
+
+// What parsing `text` reports (the table must not come back).
+std::string TableError(const std::string& text, const std::string& path) {
+  Diagnostics diag;
+  const std::optional<SignalTable> t = ParseSignalTable(text, path, diag);
+  EXPECT_FALSE(t);
+  return OnlyDiagnostic(diag);
+}
+
 // Signal tables: a Manikin time history keeps its signal:component names; a plain CSV
-// with a units row and tab delimiters; bad cells name the line.
+// with a units row and tab delimiters; bad cells are diagnostics naming the line and column.
 TEST(SignalTableTest, ReadsManikinAndPlainLayouts) {
-  const SignalTable m = ParseSignalTable(
+  const SignalTable m = Table(
       "# manikin time-history "
       "1\nsignal,A,A\ncomponent,X,R\nunit,N,N\nfilter,NONE,NONE\n0,1,2\n0.5,3,4\n",
       "m.csv");
   EXPECT_EQ(m.names, (std::vector<std::string>{"A:X", "A:R"}));
-  EXPECT_EQ(m.Find("A:R"), 1u);
-  EXPECT_EQ(m.Find("#1"), 0u);
+  EXPECT_EQ(m.FindColumn("A:R"), 1u);
+  EXPECT_EQ(m.FindColumn("#1"), 0u);
   EXPECT_EQ(m.time, (std::vector<double>{0, 0.5}));
   const SignalTable p =
-      ParseSignalTable("# test rig export\nt\tFz\tMy\ns\tkN\tNm\n0\t1\t2\n1\t3\t4\n", "p.csv");
+      Table("# test rig export\nt\tFz\tMy\ns\tkN\tNm\n0\t1\t2\n1\t3\t4\n", "p.csv");
   EXPECT_EQ(p.names, (std::vector<std::string>{"Fz", "My"}));
   EXPECT_EQ(p.units, (std::vector<std::string>{"kN", "Nm"}));
   EXPECT_EQ(p.columns[1], (std::vector<double>{2, 4}));
-  const SignalTable q = ParseSignalTable("a,time\n5,0\n6,1\n", "q.csv", "time");
+  const SignalTable q = Table("a,time\n5,0\n6,1\n", "q.csv", "time");
   EXPECT_EQ(q.names, (std::vector<std::string>{"a"}));
   EXPECT_EQ(q.time, (std::vector<double>{0, 1}));
-  try {
-    ParseSignalTable("t,a\n0,1\n1,nan\n", "r.csv");
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("r.csv:3: column 'a': 'nan' is not a finite number"),
-              std::string::npos)
-        << e.what();
-  }
-  EXPECT_THROW(ParseSignalTable("t,a\n0,1\n", "s.csv"), std::invalid_argument);  // one row
-  EXPECT_THROW(p.Find("Fx"), std::invalid_argument);
+  EXPECT_EQ(TableError("t,a\n0,1\n1,nan\n", "r.csv"),
+            "r.csv:3:3: error: column 'a': 'nan' is not a finite number");
+  EXPECT_EQ(TableError("t,a\n0,1\n", "s.csv"), "s.csv: error: fewer than two data rows");
+  EXPECT_EQ(TableError("t,a\n0,1\n0,2\n", "d.csv"),
+            "d.csv:3:1: error: time 0 does not follow 0; times must increase");
+  EXPECT_EQ(TableError("t,a,b\n0,1,2\n1,2\n", "w.csv"),
+            "w.csv:3: error: 2 cells, the header has 3 columns");
+  EXPECT_EQ(TableError("# only a comment\n", "e.csv"), "e.csv: error: no header row");
+  EXPECT_EQ(TableError("t\n0\n1\n", "h.csv"),
+            "h.csv:1: error: the header names 1 column(s); a time column and at least one "
+            "signal are needed");
+  EXPECT_FALSE(p.FindColumn("Fx"));
+  EXPECT_EQ(p.ColumnList(), "Fz, My");
+  Diagnostics diag;
+  EXPECT_FALSE(ReadSignalTable("/nonexistent/x.csv", diag));
+  EXPECT_EQ(OnlyDiagnostic(diag),
+            "/nonexistent/x.csv: error: cannot open (No such file or directory)");
 }
 
 // Units: each quantity's spellings, the units row before the command line, a contradiction
@@ -512,42 +543,41 @@ TEST(SignalTableTest, UnitsOfColumns) {
   EXPECT_EQ(KnownUnits(Quantity::kTime), "s, ms");
   EXPECT_EQ(KnownUnits(Quantity::kAcceleration), "m/s^2, g, mm/ms^2");
 
-  const SignalTable t = ParseSignalTable("time,a,b,c\nms,g,,deg\n0,1,2,3\n1,1,2,3\n", "u.csv");
+  const SignalTable t = Table("time,a,b,c\nms,g,,deg\n0,1,2,3\n1,1,2,3\n", "u.csv");
   EXPECT_EQ(t.time_unit, "ms");
   EXPECT_EQ(t.units_line, 2);
   const size_t kTime = static_cast<size_t>(-1);
-  EXPECT_DOUBLE_EQ(ColumnUnitFactor(t, kTime, Quantity::kTime, "--time-unit", ""), 1e-3);
-  EXPECT_DOUBLE_EQ(ColumnUnitFactor(t, kTime, Quantity::kTime, "--time-unit", "ms"),
-                   1e-3);  // agrees
-  EXPECT_DOUBLE_EQ(ColumnUnitFactor(t, 0, Quantity::kAcceleration, "--acc-unit", ""),
-                   kStandardGravity);
-  // An empty cell of the units row: the option decides, else SI.
-  EXPECT_DOUBLE_EQ(ColumnUnitFactor(t, 1, Quantity::kAcceleration, "--acc-unit", "g"),
-                   kStandardGravity);
-  EXPECT_DOUBLE_EQ(ColumnUnitFactor(t, 1, Quantity::kAcceleration, "--acc-unit", ""), 1.0);
-  auto message = [](auto&& f) {
-    try {
-      f();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+  auto factor = [&](size_t column, Quantity q, const char* option, const char* unit) {
+    Diagnostics diag;
+    const std::optional<double> f = ColumnUnitFactor(t, column, q, option, unit, diag);
+    EXPECT_TRUE(f && diag.empty());
+    return f.value_or(-1.0);
   };
-  EXPECT_EQ(
-      message([&] { ColumnUnitFactor(t, 0, Quantity::kAcceleration, "--acc-unit", "m/s^2"); }),
-      "u.csv:2: --acc-unit m/s^2 contradicts the units row, which gives column 'a' in 'g' (leave "
-      "--acc-unit "
-      "out, or correct the file)");
-  EXPECT_EQ(message([&] { ColumnUnitFactor(t, 2, Quantity::kAcceleration, "--acc-unit", ""); }),
-            "u.csv:2: column 'c': unit 'deg' of the units row is not an acceleration unit it knows "
-            "(m/s^2, g, mm/ms^2)");
-  EXPECT_EQ(
-      message([&] { ColumnUnitFactor(t, 0, Quantity::kAcceleration, "--acc-unit", "furlong"); }),
-      "--acc-unit 'furlong' is not an acceleration unit (m/s^2, g, mm/ms^2)");
-  EXPECT_EQ(message([] { ParseSignalTable("t;a\n0;1,5\n1;2\n", "c.csv"); }),
-            "c.csv:2: column 'a': '1,5' is not a finite number (a decimal comma? numbers are read "
-            "with a decimal "
-            "point: 0.5, not 0,5)");
+  EXPECT_DOUBLE_EQ(factor(kTime, Quantity::kTime, "--time-unit", ""), 1e-3);
+  EXPECT_DOUBLE_EQ(factor(kTime, Quantity::kTime, "--time-unit", "ms"), 1e-3);  // agrees
+  EXPECT_DOUBLE_EQ(factor(0, Quantity::kAcceleration, "--acc-unit", ""), kStandardGravity);
+  // An empty cell of the units row: the option decides, else SI.
+  EXPECT_DOUBLE_EQ(factor(1, Quantity::kAcceleration, "--acc-unit", "g"), kStandardGravity);
+  EXPECT_DOUBLE_EQ(factor(1, Quantity::kAcceleration, "--acc-unit", ""), 1.0);
+  auto message = [&](size_t column, const char* unit) {
+    Diagnostics diag;
+    EXPECT_FALSE(ColumnUnitFactor(t, column, Quantity::kAcceleration, "--acc-unit", unit, diag));
+    return OnlyDiagnostic(diag);
+  };
+  EXPECT_EQ(message(0, "m/s^2"),
+            "u.csv:2: error: --acc-unit m/s^2 contradicts the units row, which gives column 'a' "
+            "in 'g' (leave --acc-unit out, or correct the file)");
+  EXPECT_EQ(message(2, ""),
+            "u.csv:2: error: column 'c': unit 'deg' of the units row is not an acceleration unit "
+            "it knows (m/s^2, g, mm/ms^2)");
+  EXPECT_EQ(message(0, "furlong"),
+            "<input>: error: --acc-unit 'furlong' is not an acceleration unit (m/s^2, g, "
+            "mm/ms^2)");
+  EXPECT_EQ(TableError("t;a\n0;1,5\n1;2\n", "c.csv"),
+            "c.csv:2:3: error: column 'a': '1,5' is not a finite number (a decimal comma? numbers "
+            "are read with a decimal point: 0.5, not 0,5)");
+  EXPECT_EQ(TableError("t,a\n0,1\n1,\"x\"\n", "q.csv"),
+            "q.csv:3:3: error: column 'a': 'x' is not a finite number");
 }
 
 }  // namespace

@@ -32,6 +32,14 @@ using testing::Lines;
 
 constexpr double kG = kStandardGravity;
 
+// The PEAK CSV of a run; the test fails on any diagnostic.
+std::vector<PeakValue> PeakFile(const std::string& path) {
+  Diagnostics diag;
+  std::optional<std::vector<PeakValue>> peaks = ReadPeakCsv(path, diag);
+  EXPECT_TRUE(peaks && diag.empty()) << (diag.empty() ? "" : FormatDiagnostic(diag.items()[0]));
+  return peaks ? *peaks : std::vector<PeakValue>{};
+}
+
 std::string TempDir(const std::string& name) {
   const std::string dir = ::testing::TempDir() + "/manikin_injury_run_test_" + name;
   std::filesystem::remove_all(dir);
@@ -67,7 +75,7 @@ std::vector<PeakValue> RunPeaks(const std::string& deck, const std::string& name
     ADD_FAILURE() << r.summary.stop_reason << "\n" << r.log;
     return {};
   }
-  std::vector<PeakValue> peaks = ReadPeakCsv(r.dir + "/" + name + ".peak.csv");
+  std::vector<PeakValue> peaks = PeakFile(r.dir + "/" + name + ".peak.csv");
   if (run) *run = std::move(r);
   return peaks;
 }
@@ -120,7 +128,7 @@ TEST(InjuryRunTest, ConstantPulseGivesClosedFormHicAnd3ms) {
   EXPECT_EQ(c.diag.warning_count(), 0) << Lines(c.diag);
   const RunResult r = RunDeck(*c.model, "sled");
   ASSERT_TRUE(r.summary.completed) << r.summary.stop_reason << "\n" << r.log;
-  const std::vector<PeakValue> peaks = ReadPeakCsv(r.dir + "/sled.peak.csv");
+  const std::vector<PeakValue> peaks = PeakFile(r.dir + "/sled.peak.csv");
   ASSERT_EQ(peaks.size(), 4u);
   EXPECT_NEAR(Find(peaks, "HIC15_inj").value, 0.015 * std::pow(50.0, 2.5),
               1e-6 * 0.015 * std::pow(50.0, 2.5));
@@ -160,7 +168,7 @@ TEST(InjuryRunTest, CoarseOutputStepFiltersAtTheIntegrationStep) {
       << Lines(c.diag);
   const RunResult r = RunDeck(*c.model, "sled_coarse");
   ASSERT_TRUE(r.summary.completed) << r.summary.stop_reason;
-  const std::vector<PeakValue> peaks = ReadPeakCsv(r.dir + "/sled.peak.csv");
+  const std::vector<PeakValue> peaks = PeakFile(r.dir + "/sled.peak.csv");
   // Evaluated on the 1e-5 s grid: 3 ms is 300 samples, and the window is exact.
   EXPECT_NEAR(Find(peaks, "HIC15_inj").value, 0.015 * std::pow(50.0, 2.5),
               1e-6 * 0.015 * std::pow(50.0, 2.5));
@@ -183,7 +191,7 @@ TEST(InjuryRunTest, CoarseOutputStepFiltersAtTheIntegrationStep) {
   const auto hr = ReadTimeHistory(rr.dir + "/sled.lac.csv");
   ASSERT_TRUE(hr.ok());
   EXPECT_EQ(hr.value->columns[0].filter, "NONE");
-  EXPECT_NE(Find(ReadPeakCsv(rr.dir + "/sled.peak.csv"), "HIC15_inj").inputs.find("(NONE)"),
+  EXPECT_NE(Find(PeakFile(rr.dir + "/sled.peak.csv"), "HIC15_inj").inputs.find("(NONE)"),
             std::string::npos);
 }
 
@@ -288,7 +296,7 @@ TEST(InjuryRunTest, UnevenOutputGridIsLeftUnfilteredAndSaysSo) {
   const auto h = ReadTimeHistory(r.dir + "/sled.lac.csv");
   ASSERT_TRUE(h.ok());
   EXPECT_EQ(h.value->columns[0].filter, "NONE");
-  const std::vector<PeakValue> peaks = ReadPeakCsv(r.dir + "/sled.peak.csv");
+  const std::vector<PeakValue> peaks = PeakFile(r.dir + "/sled.peak.csv");
   EXPECT_TRUE(std::isnan(Find(peaks, "Con3ms_HeadCG_inj").value));
   EXPECT_NE(Find(peaks, "Con3ms_HeadCG_inj").note.find("uniform grid"), std::string::npos)
       << Find(peaks, "Con3ms_HeadCG_inj").note;
@@ -302,7 +310,7 @@ TEST(InjuryRunTest, CriterionThatCannotBeEvaluatedIsReported) {
   ASSERT_TRUE(c.model) << Lines(c.diag);
   const RunResult r = RunDeck(*c.model, "sled_short");
   ASSERT_TRUE(r.summary.completed) << r.summary.stop_reason;
-  const std::vector<PeakValue> peaks = ReadPeakCsv(r.dir + "/sled.peak.csv");
+  const std::vector<PeakValue> peaks = PeakFile(r.dir + "/sled.peak.csv");
   const PeakValue& con = Find(peaks, "Con3ms_HeadCG_inj");
   EXPECT_TRUE(std::isnan(con.value));
   EXPECT_NE(con.note.find("shorter than"), std::string::npos) << con.note;
@@ -356,21 +364,24 @@ TEST(InjuryRunTest, PeakCsvRoundTripsAndRejectsBadRows) {
                                    .has_times = false,
                                    .note = "not evaluated"}};
   const std::string text = FormatPeakCsv("test", peaks);
-  const std::vector<PeakValue> back = ParsePeakCsv(text, "p.csv");
+  Diagnostics diag;
+  const std::vector<PeakValue> back =
+      ParsePeakCsv(text, "p.csv", diag).value_or(std::vector<PeakValue>{});
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[0].value, peaks[0].value);
   EXPECT_EQ(back[0].t1, peaks[0].t1);
   EXPECT_EQ(back[0].note, peaks[0].note);
   EXPECT_TRUE(std::isnan(back[1].value));
   EXPECT_FALSE(back[1].has_times);
-  try {
-    ParsePeakCsv(text + "HIC,INJURY.HIC,abc,-,0,0,,\n", "p.csv");
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("p.csv:6: value 'abc' is not a number"), std::string::npos)
-        << e.what();
-  }
-  EXPECT_THROW(ParsePeakCsv("criterion,a\n", "q.csv"), std::invalid_argument);
+  EXPECT_TRUE(diag.empty());
+  EXPECT_FALSE(ParsePeakCsv(text + "HIC,INJURY.HIC,abc,-,0,0,,\n", "p.csv", diag));
+  ASSERT_EQ(diag.items().size(), 1u);
+  EXPECT_EQ(FormatDiagnostic(diag.items()[0]), "p.csv:6: error: value 'abc' is not a number");
+  Diagnostics diag2;
+  EXPECT_FALSE(ParsePeakCsv("criterion,a\n", "q.csv", diag2));
+  ASSERT_EQ(diag2.items().size(), 1u);
+  EXPECT_EQ(FormatDiagnostic(diag2.items()[0]),
+            "q.csv:1: error: not a Manikin PEAK file (no '# manikin peak 1' line)");
 }
 
 }  // namespace

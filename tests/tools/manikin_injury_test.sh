@@ -54,7 +54,7 @@ near "$tmp/hs_row.peak.csv" HIC 2048 0.0005
 near "$tmp/hs_row.peak.csv" CON3MS 99.556 0.0001
 # A unit option that contradicts the row is an error naming both; one that agrees is fine.
 expect 1 "contradicting unit" -- "$injury" "$tmp/halfsine.csv" -c HIC15 --acc ax,ay,az --acc-unit m/s^2
-contains "$tmp/err" "halfsine.csv:2: --acc-unit m/s^2 contradicts the units row, which gives column 'ax' in 'g'" "contradiction names both"
+contains "$tmp/err" "halfsine.csv:2: error: --acc-unit m/s^2 contradicts the units row, which gives column 'ax' in 'g'" "contradiction names both"
 expect 1 "contradicting time unit" -- "$injury" "$tmp/halfsine.csv" -c HIC15 --acc ax,ay,az --time-unit s
 contains "$tmp/err" "--time-unit s contradicts the units row, which gives the time column in 'ms'" "time contradiction"
 # Units of a signal by PEAK: the time is in seconds whatever the file's unit.
@@ -63,7 +63,7 @@ contains "$tmp/out" "PEAK,PEAK,80,g,0.025,0.025" "PEAK value in the file's unit 
 # An unknown unit in a column that is read names the column; other columns may say anything.
 printf 'time,a,b\nms,furlong/fortnight,deg\n0,1,0\n1,1,0\n' >"$tmp/odd_unit.csv"
 expect 1 "unknown unit in the row" -- "$injury" "$tmp/odd_unit.csv" -c HIC15 --acc a
-contains "$tmp/err" "odd_unit.csv:2: column 'a': unit 'furlong/fortnight' of the units row is not an acceleration unit it knows" "unknown unit names the column"
+contains "$tmp/err" "odd_unit.csv:2: error: column 'a': unit 'furlong/fortnight' of the units row is not an acceleration unit it knows" "unknown unit names the column"
 # Other spellings of the same units.
 printf 'Time;Fx;Fz;My\n[ms];kN;kN;Nmm\n' >"$tmp/spell.csv"
 awk 'BEGIN { for (i = 0; i <= 400; i++) printf "%.4f;0;-1;40000\n", i * 0.1 }' >>"$tmp/spell.csv"
@@ -73,7 +73,7 @@ near "$tmp/spell.peak.csv" NCF 0.2913699 0.0000005
 # A decimal comma gets a hint.
 printf 'time;a\n0;1,5\n0,001;1,5\n' >"$tmp/comma.csv"
 expect 1 "decimal comma" -- "$injury" "$tmp/comma.csv" -c HIC15 --acc a
-contains "$tmp/err" "comma.csv:2: column 'a': '1,5' is not a finite number (a decimal comma? numbers are read with a decimal point: 0.5, not 0,5)" "decimal comma hint"
+contains "$tmp/err" "comma.csv:2:3: error: column 'a': '1,5' is not a finite number (a decimal comma? numbers are read with a decimal point: 0.5, not 0,5)" "decimal comma hint"
 # -o into a folder that does not exist yet: made; HIC's INJURY file holds the resultant in g.
 expect 0 "-o into a new folder" -- "$injury" "$tmp/halfsine.csv" -c HIC15 --acc ax,ay,az -o "$tmp/new/dir/hs"
 exists "$tmp/new/dir/hs.peak" "PEAK text in the new folder"
@@ -128,17 +128,19 @@ near "$tmp/sled.tool.csv" HIC15 "$want" 1e-12
 # Bad input: the file, the line and the value.
 printf 'time,a\n0,1\n0.001,x\n' >"$tmp/bad.csv"
 expect 1 "bad cell" -- "$injury" "$tmp/bad.csv" -c HIC15 --acc a
-contains "$tmp/err" "bad.csv:3: column 'a': 'x' is not a finite number" "bad cell message"
+contains "$tmp/err" "bad.csv:3:7: error: column 'a': 'x' is not a finite number" "bad cell message"
+# The diagnostic is the whole line, in compiler form, with no tool prefix.
+grep -q "^$tmp/bad.csv:3:7: error: " "$tmp/err" || { echo "FAIL: bad cell diagnostic not in compiler form"; fails=$((fails + 1)); }
 printf 'time,a\n0,1\n0.002,1\n0.001,1\n' >"$tmp/unsorted.csv"
 expect 1 "unsorted" -- "$injury" "$tmp/unsorted.csv" -c HIC15 --acc a
-contains "$tmp/err" "unsorted.csv:4: time 0.001 does not follow 0.002; times must increase" "unsorted message"
+contains "$tmp/err" "unsorted.csv:4:1: error: time 0.001 does not follow 0.002; times must increase" "unsorted message"
 printf 'time,a\n0,1\n0.001,1,2\n' >"$tmp/ragged.csv"
 expect 1 "ragged" -- "$injury" "$tmp/ragged.csv" -c HIC15 --acc a
-contains "$tmp/err" "ragged.csv:3: 3 cells, the header has 2 columns" "ragged message"
+contains "$tmp/err" "ragged.csv:3: error: 3 cells, the header has 2 columns" "ragged message"
 expect 1 "missing column" -- "$injury" "$tmp/halfsine.csv" -c HIC15 --acc ax,ay,aw
 contains "$tmp/err" "no column 'aw' (columns: ax, ay, az)" "missing column message"
 expect 1 "missing file" -- "$injury" "$tmp/none.csv" -c HIC15 --acc a
-contains "$tmp/err" "none.csv: cannot open" "missing file message"
+contains "$tmp/err" "none.csv: error: cannot open (No such file or directory)" "missing file message"
 expect 1 "too short for 3 ms" -- "$injury" "$tmp/neck.csv" -c CON3MS --acc Fz --time-unit ms
 contains "$tmp/err" "CON3MS: INJURY.CONTIGUOUS_3MS CON3MS:" "short signal message"
 expect 1 "missing input" -- "$injury" "$tmp/halfsine.csv" -c VC --deflection ax

@@ -139,8 +139,26 @@ const std::string& OptionUnit(const Options& o, const std::string& unit_option) 
 // One input signal from columns, each converted to SI by its own unit (the units row of the
 // file, else the --*-unit option): components filtered, then the resultant of three.
 // `sign` -1 turns a deflection into the approach EvaluateInjury reads.
+// A problem in the input file, reported already as a diagnostic in the caller's Diagnostics.
+struct FileProblem {};
+
+// The column `name` of the file (a command-line problem when there is none).
+size_t Column(const SignalTable& table, const std::string& name) {
+  if (const std::optional<size_t> c = table.FindColumn(name)) return *c;
+  throw std::invalid_argument(table.path + ": no column '" + name +
+                              "' (columns: " + table.ColumnList() + ")");
+}
+
+// The factor to SI of a column (ColumnUnitFactor); a unit the file gets wrong is a FileProblem.
+double UnitFactor(const SignalTable& table, size_t column, Quantity q, const std::string& option,
+                  const std::string& option_unit, Diagnostics& diag) {
+  const std::optional<double> f = ColumnUnitFactor(table, column, q, option, option_unit, diag);
+  if (!f) throw FileProblem{};
+  return *f;
+}
+
 InjurySignal MakeSignal(const SignalTable& table, const Options& o, const std::string& option,
-                        double sign, const std::string& filter, size_t need) {
+                        double sign, const std::string& filter, size_t need, Diagnostics& diag) {
   const auto it = o.inputs.find(option);
   if (it == o.inputs.end()) throw std::invalid_argument("this criterion needs " + option);
   const InputKind& kind = *std::find_if(std::begin(kInputKinds), std::end(kInputKinds),
@@ -167,10 +185,10 @@ InjurySignal MakeSignal(const SignalTable& table, const Options& o, const std::s
     if (names[k] == "-") {
       raw.emplace_back(table.time.size(), 0.0);
     } else {
-      const size_t column = table.Find(names[k]);
+      const size_t column = Column(table, names[k]);
       const double factor =
-          sign * (kind.quantity ? ColumnUnitFactor(table, column, *kind.quantity, kind.unit_option,
-                                                   OptionUnit(o, kind.unit_option))
+          sign * (kind.quantity ? UnitFactor(table, column, *kind.quantity, kind.unit_option,
+                                             OptionUnit(o, kind.unit_option), diag)
                                 : 1.0);
       const std::vector<double>& x = table.columns[column];
       raw.emplace_back(x.size());
@@ -185,8 +203,8 @@ InjurySignal MakeSignal(const SignalTable& table, const Options& o, const std::s
     raw.emplace_back(table.time.size(), 0.0);
   }
   InjurySignal s{it->second, filter, "", {}, {}};
-  const double tf = ColumnUnitFactor(table, static_cast<size_t>(-1), Quantity::kTime, "--time-unit",
-                                     OptionUnit(o, "--time-unit"));
+  const double tf = UnitFactor(table, static_cast<size_t>(-1), Quantity::kTime, "--time-unit",
+                               OptionUnit(o, "--time-unit"), diag);
   for (double t : table.time) s.time.push_back(tf * t);
   CfcFilterOptions fo;
   fo.padding_time = o.padding;
@@ -197,19 +215,20 @@ InjurySignal MakeSignal(const SignalTable& table, const Options& o, const std::s
 
 // The Injury descriptions and the signals of one command-line criterion (NIJ, NKM: four).
 std::vector<std::pair<Criterion, std::vector<InjurySignal>>> Build(const std::string& criterion,
-                                                                const SignalTable& table,
-                                                                const Options& o) {
-  auto acc = [&](size_t need) { return MakeSignal(table, o, "--acc", 1.0, o.filter, need); };
+                                                                   const SignalTable& table,
+                                                                   const Options& o,
+                                                                   Diagnostics& diag) {
+  auto acc = [&](size_t need) { return MakeSignal(table, o, "--acc", 1.0, o.filter, need, diag); };
   auto distance = [&] {
     // EvaluateInjury takes the deflection as the approach of two points: D = d(0) - d(t).
-    InjurySignal s = MakeSignal(table, o, "--deflection", -1.0, o.filter, 1);
+    InjurySignal s = MakeSignal(table, o, "--deflection", -1.0, o.filter, 1, diag);
     s.channels.resize(1);
     return s;
   };
-  auto force = [&] { return MakeSignal(table, o, "--force", 1.0, o.filter, 3); };
+  auto force = [&] { return MakeSignal(table, o, "--force", 1.0, o.filter, 3, diag); };
   auto moment = [&] {
     return MakeSignal(table, o, "--moment", 1.0,
-                      o.moment_filter.empty() ? o.filter : o.moment_filter, 3);
+                      o.moment_filter.empty() ? o.filter : o.moment_filter, 3, diag);
   };
   Criterion inj;
   inj.name = criterion;
@@ -269,13 +288,13 @@ std::vector<std::pair<Criterion, std::vector<InjurySignal>>> Build(const std::st
     inj.time_end = o.t_end.value_or(0.0);
     inj.length = o.length.value_or(0.2);
     add(InjuryKind::kNic, "INJURY.NIC",
-        {MakeSignal(table, o, "--t1", 1.0, o.filter, 1),
-         MakeSignal(table, o, "--head", 1.0, o.filter, 1)});
+        {MakeSignal(table, o, "--t1", 1.0, o.filter, 1, diag),
+         MakeSignal(table, o, "--head", 1.0, o.filter, 1, diag)});
   } else if (criterion == "PEAK") {
     inj.component = 0;
     const auto it = o.inputs.find("--signal");
-    InjurySignal s = MakeSignal(table, o, "--signal", 1.0, o.filter, 1);
-    if (it != o.inputs.end()) s.unit = table.units[table.Find(it->second)];
+    InjurySignal s = MakeSignal(table, o, "--signal", 1.0, o.filter, 1, diag);
+    if (it != o.inputs.end()) s.unit = table.units[Column(table, it->second)];
     add(InjuryKind::kLoadCell, "PEAK", {s});
   } else {
     throw std::invalid_argument("unknown criterion '" + criterion + "' (see --help)");
@@ -367,19 +386,24 @@ int main(int argc, char** argv) {
   if (o.file.empty()) return cli::UsageError(tool, "no input file given");
   if (o.criteria.empty()) return cli::UsageError(tool, "no --criterion given");
 
-  SignalTable table;
-  try {
-    table = ReadSignalTable(o.file, o.time_column);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << tool << ": " << e.what() << "\n";
+  // Problems in the file are diagnostics in compiler form (file:line:column: error: ...).
+  Diagnostics diag;
+  auto print = [&] {
+    for (const Diagnostic& d : diag.items()) std::cerr << FormatDiagnostic(d) << "\n";
+    diag = Diagnostics();
+  };
+  const std::optional<SignalTable> read = ReadSignalTable(o.file, diag, o.time_column);
+  if (!read) {
+    print();
     return cli::kExitFailed;
   }
+  const SignalTable& table = *read;
   std::vector<PeakValue> peaks;
   TimeHistory histories;
   int failed = 0;
   for (const std::string& criterion : o.criteria) {
     try {
-      for (auto& [inj, signals] : Build(criterion, table, o)) {
+      for (auto& [inj, signals] : Build(criterion, table, o, diag)) {
         InjuryOutcome out = EvaluateInjury(inj, signals);
         if (histories.time.empty()) histories.time = out.time;
         for (size_t c = 0; c < out.columns.size(); ++c) {
@@ -392,6 +416,9 @@ int main(int argc, char** argv) {
       }
     } catch (const std::invalid_argument& e) {
       std::cerr << tool << ": " << o.file << ": " << criterion << ": " << e.what() << "\n";
+      ++failed;
+    } catch (const FileProblem&) {
+      print();
       ++failed;
     }
   }

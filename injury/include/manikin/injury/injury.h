@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "manikin/core/time_history.h"
 #include "manikin/core/diagnostics.h"
+#include "manikin/core/time_history.h"
 #include "manikin/injury/filter.h"
 
 namespace manikin::injury {
@@ -148,16 +148,19 @@ struct SignalTable {
   int units_line = 0;              // line of the units row (0: none)
   std::vector<double> time;        // as in the file (no unit conversion)
   std::vector<std::vector<double>> columns;
-  // Index of the column called `name`, or "#N" for the N-th data column (1-based); throws
-  // std::invalid_argument naming the file and the columns it has.
-  size_t Find(const std::string& name) const;
+  // Index of the column called `name`, or of the N-th data column for "#N" (1-based);
+  // nullopt when there is none.
+  std::optional<size_t> FindColumn(const std::string& name) const;
+  // The column names for a message: the first twelve, and how many there are in all.
+  std::string ColumnList() const;
 };
-// Throws std::invalid_argument naming the file, the line and the value of the first
-// problem: a cell that is not a finite number, a row with another number of cells than
-// the header, times that do not increase, no data rows.
-SignalTable ReadSignalTable(const std::string& path, const std::string& time_column = "");
-SignalTable ParseSignalTable(const std::string& text, const std::string& path,
-                             const std::string& time_column = "");
+// Reads a signal file, reporting the first problem as a diagnostic with the file, the line and
+// (for a cell) the column: a cell that is not a finite number, a row with another number of
+// cells than the header, times that do not increase, no data rows. nullopt after an error.
+std::optional<SignalTable> ReadSignalTable(const std::string& path, Diagnostics& diag,
+                                           const std::string& time_column = "");
+std::optional<SignalTable> ParseSignalTable(const std::string& text, const std::string& path,
+                                            Diagnostics& diag, const std::string& time_column = "");
 
 // The physical quantities of a signal file's columns, and the unit spellings known for each
 // (manikin-injury's --*-unit options and a file's units row): s, ms; m/s^2, g, mm/ms^2;
@@ -171,15 +174,17 @@ std::optional<double> UnitFactorToSi(Quantity q, const std::string& unit);
 std::string KnownUnits(Quantity q);
 // The factor to SI of the time column (column == SIZE_MAX) or a data column of `table` as
 // a `q`: the units row's unit when the file has one, else `option_unit` (the tool's
-// --*-unit value, "" when not given), else SI. Throws std::invalid_argument naming the file,
-// the units row's line and the column for a unit it does not know, and naming both when
-// `option_unit` is given and differs from the file's.
-double ColumnUnitFactor(const SignalTable& table, size_t column, Quantity q,
-                        const std::string& option, const std::string& option_unit);
+// --*-unit value, "" when not given), else SI. Reports (and returns nullopt) a unit it does
+// not know, at the units row's line, and `option_unit` when it is given and differs from the
+// file's.
+std::optional<double> ColumnUnitFactor(const SignalTable& table, size_t column, Quantity q,
+                                       const std::string& option, const std::string& option_unit,
+                                       Diagnostics& diag);
 
-// Reads a PEAK CSV (FormatPeakCsv's layout). Throws std::invalid_argument naming the file
-// and line of the first malformed row.
-std::vector<PeakValue> ReadPeakCsv(const std::string& path);
-std::vector<PeakValue> ParsePeakCsv(const std::string& text, const std::string& file_name);
+// Reads a PEAK CSV (FormatPeakCsv's layout). Reports the file and line of the first
+// malformed row; nullopt after an error.
+std::optional<std::vector<PeakValue>> ReadPeakCsv(const std::string& path, Diagnostics& diag);
+std::optional<std::vector<PeakValue>> ParsePeakCsv(const std::string& text,
+                                                   const std::string& file_name, Diagnostics& diag);
 
 }  // namespace manikin::injury

@@ -15,11 +15,13 @@ namespace manikin {
 
 enum class Severity { kWarning, kError };
 
-// Where something was written: a file path as given to the reader and a 1-based line
-// (0 when the problem concerns the whole file).
+// Where something was written: a file path as given to the reader, a 1-based line (0 when
+// the problem concerns the whole file) and a 1-based column (0 when not known; data files
+// such as a CSV give the column of the offending cell).
 struct SourceLoc {
   std::string file;
   int line = 0;
+  int column = 0;
 };
 
 struct Diagnostic {
@@ -51,9 +53,11 @@ class Diagnostics {
   int warnings_ = 0;
 };
 
-// `file:line` (or `file` when line is 0): where an element is written, inside messages.
+// `file:line` (or `file` when line is 0, `file:line:column` when the column is known): where
+// an element is written, inside messages.
 std::string FormatLoc(const SourceLoc& loc);
-// `file:line: error: message` (or `file: error: message` when line is 0).
+// `file:line: error: message` (or `file: error: message` when line is 0;
+// `file:line:column: error: message` when the column is known).
 std::string FormatDiagnostic(const Diagnostic& d);
 // The diagnostics as a JSON array of {file, line, severity, message} objects.
 void WriteDiagnosticsJson(const std::vector<Diagnostic>& items, std::ostream& out);
