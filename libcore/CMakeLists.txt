@@ -1,6 +1,7 @@
 # manikin::core — the deck language, diagnostics, math and file formats. Eigen is public,
 # tinyxml2 is private: no tinyxml2 type appears in a public header.
 add_library(manikin_core
+  src/assert.cc
   src/characteristic.cc
   src/check.cc
   src/check_structure.cc
@@ -32,3 +33,10 @@ target_include_directories(manikin_core
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(manikin_core PUBLIC Eigen3::Eigen PRIVATE tinyxml2::tinyxml2)
 target_link_libraries(manikin_core PRIVATE HDF5::HDF5)  # only in src/kinematics_file.cc
+
+# MANIKIN_ASSERT (manikin/core/assert.h) is active in Debug builds; this option (and the
+# sanitizer build) turns it on in every build type, for every target that links manikin::core.
+option(MANIKIN_ASSERTS "Check MANIKIN_ASSERT invariants in every build type" OFF)
+if(MANIKIN_ASSERTS OR MANIKIN_SANITIZE)
+  target_compile_definitions(manikin_core PUBLIC MANIKIN_ENABLE_ASSERTS)
+endif()

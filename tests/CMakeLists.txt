@@ -3,6 +3,8 @@
 include(GoogleTest)
 
 add_executable(manikin_core_tests
+  core/assert_test.cc
+  core/assert_enabled_test.cc
   core/characteristic_test.cc
   core/check_test.cc
   core/bad_decks_test.cc
