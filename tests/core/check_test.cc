@@ -138,6 +138,61 @@ TEST(CheckTest, PhysicsSanity) {
           "parallel"}));
 }
 
+// A body with the given INERTIA on a free joint (line 4 of the wrapped deck).
+std::string InertiaDeck(const std::string& inertia) {
+  return Wrap("<BODY.RIGID NAME=\"A\" MASS=\"1\" INERTIA=\"" + inertia +
+              "\"/>\n"
+              "<JOINT.FREE NAME=\"J\"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB "
+              "BODY=\"A\"/></JOINT.FREE>\n");
+}
+
+// Rounded published inertias break the triangle inequality by a few percent: a warning with
+// the amount (of the largest moment), the axes named when the tensor has no products.
+TEST(CheckTest, RoundedInertiaBreakingTheTriangleInequalityIsAWarningWithTheAmount) {
+  const std::string tail =
+      "; no mass distribution has it, but rounded published data do, and the body is "
+      "simulated as given";
+  // 0.0222 - (0.0112 + 0.0105) = 0.0005 = 2.25 % of 0.0222.
+  EXPECT_EQ(CheckText(InertiaDeck("0.0112 0.0105 0.0222 0 0 0")),
+            Lines{"deck.xml:4: warning: inertia of BODY.RIGID 'A' breaks the triangle inequality: "
+                  "Ixx + Iyy < Izz by 2.3 % (0.0112 + 0.0105 < 0.0222 kg*m^2)" +
+                  tail});
+  EXPECT_EQ(CheckText(InertiaDeck("0.0222 0.0112 0.0105 0 0 0")),
+            Lines{"deck.xml:4: warning: inertia of BODY.RIGID 'A' breaks the triangle inequality: "
+                  "Iyy + Izz < Ixx by 2.3 % (0.0112 + 0.0105 < 0.0222 kg*m^2)" +
+                  tail});
+  // diag(1, 1.1, 2.15) turned 45 degrees about x: principal moments, 0.05 / 2.15 = 2.3 %.
+  EXPECT_EQ(CheckText(InertiaDeck("1 1.625 1.625 0 0.525 0")),
+            Lines{"deck.xml:4: warning: inertia of BODY.RIGID 'A' breaks the triangle inequality: "
+                  "I1 + I2 < I3 by 2.3 % (1 + 1.1 < 2.15 kg*m^2)" +
+                  tail});
+  // A lamina (equality) and a body well inside are fine.
+  EXPECT_EQ(CheckText(InertiaDeck("0.01 0.02 0.03 0 0 0")), Lines{});
+  EXPECT_EQ(CheckText(InertiaDeck("0.02 0.02 0.03 0 0 0")), Lines{});
+}
+
+// Beyond 10 % of the largest moment no rounding explains it: an error.
+TEST(CheckTest, InertiaFarBeyondTheTriangleInequalityIsAnError) {
+  EXPECT_EQ(CheckText(InertiaDeck("0.1 0.1 0.3 0 0 0")),
+            Lines{"deck.xml:4: error: inertia of BODY.RIGID 'A' breaks the triangle inequality: "
+                  "Ixx + Iyy < Izz by 33 % (0.1 + 0.1 < 0.3 kg*m^2), more than the 10 % that "
+                  "rounded published data explain; no mass distribution has it"});
+  // Just inside the tolerance (9.9 %) is a warning, just beyond (10.1 %) an error.
+  EXPECT_EQ(CheckText(InertiaDeck("0.4505 0.4505 1 0 0 0")).at(0).substr(0, 20),
+            "deck.xml:4: warning:");
+  EXPECT_EQ(CheckText(InertiaDeck("0.4495 0.4495 1 0 0 0")).at(0).substr(0, 18),
+            "deck.xml:4: error:");
+}
+
+// X_SCALE divides a function's argument: 0 is refused by the checker (the solver threw).
+TEST(CheckTest, ZeroXScaleOfAFunctionModifierIsAnError) {
+  EXPECT_EQ(
+      CheckText(Wrap(Body("A", 1) + "<FUNCTION.XY NAME=\"f\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n"
+                                    "| XI YI |\n0 0\n1 1\n]]></TABLE></FUNCTION.XY>\n"
+                                    "<FUNC_MOD FUNC=\"f\" X_SCALE=\"0\"/>\n")),
+      Lines{"deck.xml:11: error: X_SCALE of FUNC_MOD must not be 0 (it divides x)"});
+}
+
 TEST(CheckTest, JointPositionsDofsAndRangeOfMotion) {
   EXPECT_EQ(
       CheckText(Wrap(Body("A", 1) + Body("B", 2) +
