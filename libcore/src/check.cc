@@ -143,6 +143,15 @@ class SchemaChecker {
                                       : "CHARACTERISTIC.LOAD or CHARACTERISTIC.CONTACT") +
                       " with the same NAME and ID instead");
     }
+    // A name is one word: lists (JOINT_LIST, SURFACE_LIST, ...) and the JNTPOS file separate
+    // names by blanks (the run's JNTPOS writer refused such a joint with an exception).
+    if (const std::string_view name = Trim(n.Value("NAME"));
+        n.Has("NAME") && name.find_first_of(" \t\r\n") != std::string_view::npos) {
+      diag_.Error(ix_.Loc(e, *n.FindAttribute("NAME")),
+                  ix_.Describe(e) + ": NAME '" + Quote(name) +
+                      "' contains a blank; a name is one word, since lists such as JOINT_LIST "
+                      "separate names by blanks");
+    }
     if (n.name == "DEFINE") {
       const std::string_view var = Trim(n.Value("VAR_NAME"));
       if (n.Has("VAR_NAME") && !IsVariableName(var)) {

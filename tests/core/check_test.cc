@@ -193,6 +193,15 @@ TEST(CheckTest, ZeroXScaleOfAFunctionModifierIsAnError) {
       Lines{"deck.xml:11: error: X_SCALE of FUNC_MOD must not be 0 (it divides x)"});
 }
 
+// A NAME is one word: lists separate names by blanks (the run's JNTPOS writer threw on one).
+TEST(CheckTest, NameWithABlankIsAnError) {
+  EXPECT_EQ(CheckText(Wrap("<BODY.RIGID NAME=\"A bod\" MASS=\"1\" INERTIA=\"1 1 1 0 0 0\"/>\n"
+                           "<JOINT.FREE NAME=\"A_jnt\"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB "
+                           "BODY=\"A bod\"/></JOINT.FREE>\n")),
+            Lines{"deck.xml:4: error: BODY.RIGID 'A bod': NAME 'A bod' contains a blank; a name is "
+                  "one word, since lists such as JOINT_LIST separate names by blanks"});
+}
+
 TEST(CheckTest, JointPositionsDofsAndRangeOfMotion) {
   EXPECT_EQ(
       CheckText(Wrap(Body("A", 1) + Body("B", 2) +
