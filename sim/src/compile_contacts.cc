@@ -177,7 +177,8 @@ void Compiler::Contacts() {
     if (type == "USER_MID_POINT") {
       user = Characteristic(e, Ref(ix_, fc, "USER_CHAR", kRefCharContact | kRefCharLoad));
       if (!user) {
-        diag_.Error(ix_.Loc(fc), "CONTACT_TYPE=\"USER_MID_POINT\" needs a USER_CHAR");
+        diag_.Error(ix_.Loc(fc),
+                    ix_.Describe(e) + ": CONTACT_TYPE=\"USER_MID_POINT\" needs a USER_CHAR");
         continue;
       }
     }

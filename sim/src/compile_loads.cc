@@ -295,7 +295,6 @@ void Compiler::Restraints() {
                       q + "_CHAR: " + model_.joint_type[r.joint] + " '" +
                           model_.joint_name[r.joint] + "' has " + std::to_string(ndof) +
                           " degrees of freedom");
-          ok = false;
           continue;
         }
         AddComponent(r, e, c, static_cast<int>(k), static_cast<int>(k),

@@ -1,4 +1,5 @@
 add_executable(manikin_sim_tests
+  compile_rejects_test.cc
   compile_test.cc
   h_ped50el_test.cc
   contact_test.cc
