@@ -27,17 +27,17 @@ namespace manikin::internal {
 
 // Prints `file:line: internal error: MANIKIN_ASSERT(condition) failed: message` on stderr and
 // calls std::abort(). Called only by MANIKIN_ASSERT.
-[[noreturn]] void AssertionFailed(const char* condition, std::string_view message,
-                                  const char* file, int line);
+[[noreturn]] void AssertionFailed(const char* condition, std::string_view message, const char* file,
+                                  int line);
 
 }  // namespace manikin::internal
 
 #if MANIKIN_ASSERT_ENABLED
 // Aborts with the file, line, condition and message when `condition` is false. The message
 // (anything that converts to std::string_view) is evaluated only then.
-#define MANIKIN_ASSERT(condition, message)                                           \
-  do {                                                                               \
-    if (!(condition)) [[unlikely]]                                                   \
+#define MANIKIN_ASSERT(condition, message)                                             \
+  do {                                                                                 \
+    if (!(condition)) [[unlikely]]                                                     \
       ::manikin::internal::AssertionFailed(#condition, (message), __FILE__, __LINE__); \
   } while (false)
 #else
