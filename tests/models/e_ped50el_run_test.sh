@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Model test (issues 4, 5): the example e_ped50el runs to its end time without instability or
-# stability warnings, and its summary finds the textbook sequence: legs on the bumper, the
+# Model test (issues 4, 5, 14): the example e_ped50el runs to its end time without instability
+# or stability warnings, and its summary finds the textbook sequence: legs on the bumper, the
 # pelvis on the bonnet edge, the thorax or shoulder on the car, the head on the bonnet or
-# windscreen.
+# windscreen. Its HIC with the interval, head impact time and part, wrap-around distance,
+# fracture times and energy balance error are pinned within the bands of e_ped50el_pins.sh.
 # usage: e_ped50el_run_test.sh path/to/manikin-sim source_dir
 set -u
 sim=$1
@@ -25,6 +26,9 @@ grep -q "(textbook order)" "$tmp/summary" || fail "the sequence is not bumper, p
 grep -Eq "^head impact: [0-9.]+ ms on the (hood|windscreen)" "$tmp/summary" || fail "no head impact on the car"
 grep -q "wrap-around distance" "$tmp/summary" || fail "no wrap-around distance"
 grep -q "^released joints:" "$tmp/summary" || fail "no fracture report"
+# Issue 14: the values, not only their presence.
+source "$(dirname "$0")/e_ped50el_pins.sh"
+pin_e_ped50el direct "$tmp/run" "$tmp/summary"
 # Issue 5: the criteria of Table 5.11 from the PEAK file, and filtered time histories.
 for c in HIC_inj Con3msHeadCG_inj Con3msTorsoUp_inj Cum3msHeadCG_inj Cum3msTorsoUp_inj VCSternum_inj; do
   grep -Eq "^  $c +[0-9.e+-]+" "$tmp/summary" || fail "no $c in the summary"

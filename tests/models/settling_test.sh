@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The settling workflow (tools/settle.sh, seed 5.3.2): the pedestrian comes to rest on the
-# ground; manikin-jntpos writes the last frame into the impact deck; one step of the impact
-# starts from exactly the settled posture (every joint of both JNTPOS frames agrees to
-# round-off).
+# ground; manikin-jntpos writes the last frame into the impact deck; the impact starts from
+# exactly the settled posture (every joint of both JNTPOS frames agrees to round-off), and its
+# results are pinned within the bands of e_ped50el_pins.sh (HIC, head impact, wrap-around
+# distance, fracture times, energy balance): the figures of docs/models/h_ped50el.md.
 #   settling_test.sh MANIKIN_SIM MANIKIN_JNTPOS SOURCE_DIR
 sim=$1 jntpos=$2 src=$3
 source "$src/tests/tools/tool_test_lib.sh"
@@ -20,7 +21,7 @@ awk -v d="$d3" 'BEGIN { s = 0.923568214 - d; if (!(s > 0.001 && s < 0.01)) { pri
 
 expect 0 "import" -- "$jntpos" "$tmp/settle/e_ped50el_settle.jntpos" models/e_ped50el.xml -o "$tmp/e_ped50el.xml" -I models
 contains "$tmp/out" "18 INITIAL.JOINT_POS written" "all positioning joints imported"
-expect 0 "one impact step" -- "$sim" "$tmp/e_ped50el.xml" -o "$tmp/impact" -I models --end 1e-5 --quiet
+expect 0 "the impact from the settled posture" -- "$sim" "$tmp/e_ped50el.xml" -o "$tmp/impact" -I models --quiet
 # The impact's first frame against the settled frame, value by value.
 awk '/^frame/ { if (seen++) exit } !/^(#|frame)/ { print }' "$tmp/impact/e_ped50el.jntpos" >"$tmp/start.txt"
 awk 'NR == FNR { s[$1] = $0; next }
@@ -32,5 +33,9 @@ awk 'NR == FNR { s[$1] = $0; next }
        m++ }
      END { if (m < 40) { print "FAIL: only " m " joints compared"; bad = 1 } exit bad }' "$tmp/settled.txt" "$tmp/start.txt" ||
   fails=$((fails + 1))
+# The impact's results (the summary reads the deck the log names, $tmp/e_ped50el.xml).
+expect 0 "summary.py of the settled impact" -- python3 models/e_ped50el/summary.py "$tmp/impact" --out "$tmp/summary.txt"
+source "$src/tests/models/e_ped50el_pins.sh"
+pin_e_ped50el settled "$tmp/impact" "$tmp/summary.txt"
 [ "$fails" -eq 0 ] && echo "settling workflow: ok"
 exit $((fails > 0))
