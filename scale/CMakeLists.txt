@@ -3,6 +3,7 @@
 # Depends on manikin::sim (it compiles the reference deck to measure it) and libcore.
 add_library(manikin_scale
   src/scale.cc
+  src/scaler.cc
   src/scale_report.cc
   src/scale_target.cc
 )
