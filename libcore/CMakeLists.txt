@@ -14,6 +14,7 @@ add_library(manikin_core
   src/function.cc
   src/geometry.cc
   src/jntpos.cc
+  src/joint_types.cc
   src/jntpos_import.cc
   src/control_file.cc
   src/kinematics_file.cc

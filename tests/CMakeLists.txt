@@ -14,6 +14,7 @@ add_executable(manikin_core_tests
   core/function_test.cc
   core/geometry_test.cc
   core/jntpos_test.cc
+  core/joint_types_test.cc
   core/kinematics_file_test.cc
   core/models_test.cc
   core/mutation_test.cc

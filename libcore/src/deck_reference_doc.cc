@@ -121,14 +121,21 @@ void WriteDeckReference(std::ostream& out) {
     out << "| " << t << " | " << Cell("`| " + std::string(ts->header) + " |`") << " | " << ints
         << " |\n";
   }
-  out << "\n## Joint degrees of freedom\n\n| joint | DOFs (INITIAL.JOINT_POS) | Q count |\n"
-         "|---|---|---|\n";
-  for (const ElementSpec& e : Schema()) {
-    if (const JointTypeInfo* j = FindJointType(e.name)) {
-      std::string d;
-      for (std::string_view x : j->dofs) d += (d.empty() ? "" : " ") + std::string(x);
-      out << "| " << e.name << " | " << (d.empty() ? "none" : d) << " | " << j->q_count << " |\n";
+  out << "\n## Joint degrees of freedom\n\n| joint | DOFs (INITIAL.JOINT_POS) | Q count | "
+         "primitives (in the order applied: DOFs carried) |\n|---|---|---|---|\n";
+  for (const JointTypeInfo& j : JointTypes()) {
+    std::string d, prims;
+    for (std::string_view x : j.dofs) d += (d.empty() ? "" : " ") + std::string(x);
+    for (const JointPrimitive& p : j.primitives) {
+      std::string carried;
+      for (int8_t k : p.dof) {
+        if (k >= 0) carried += (carried.empty() ? "" : " ") + std::string(j.dofs[k]);
+      }
+      prims += (prims.empty() ? "" : ", ") + std::string(PrimitiveName(p.primitive)) +
+               (carried.empty() ? "" : ": " + carried);
     }
+    out << "| " << j.element << " | " << (d.empty() ? "none" : d) << " | " << j.q_count << " | "
+        << prims << " |\n";
   }
 }
 

@@ -7,8 +7,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "manikin/core/joint_types.h"
 #include "manikin/core/number.h"
-#include "manikin/core/schema.h"
 #include "manikin/core/text.h"
 #include "output_text.h"
 
@@ -19,10 +19,13 @@ namespace {
 constexpr std::string_view kVersionLine = "# manikin jntpos 1";
 constexpr std::string_view kVersionPrefix = "# manikin jntpos ";
 
+// The joint elements of the joint table, for "did you mean".
 const std::vector<std::string>& JointTypeNames() {
-  static const std::vector<std::string> kNames = {
-      "JOINT.FREE", "JOINT.SPHE", "JOINT.REVO",          "JOINT.UNIV",     "JOINT.TRAN",
-      "JOINT.CYLI", "JOINT.BRAC", "JOINT.FREE_ROT_DISP", "JOINT.UNIV_TRAN"};
+  static const std::vector<std::string> kNames = [] {
+    std::vector<std::string> v;
+    for (const JointTypeInfo& j : JointTypes()) v.emplace_back(j.element);
+    return v;
+  }();
   return kNames;
 }
 

@@ -69,13 +69,16 @@ constexpr uint32_t kOutputs = kRefOutputBody | kRefOutputBodyRel | kRefOutputJoi
 // The tables below are aligned by hand for reading; clang-format leaves them as written.
 // clang-format off
 // Elements that may appear in a system (and in an include file, which is spliced into one).
-const std::vector<std::string_view> kSystemContent = {
+std::vector<std::string_view> SystemContent() {
+  std::vector<std::string_view> v = {
     "COMMENT", "DEFINE", "GROUP_DEFINE", "INCLUDE", "DISABLE",
     "BODY.RIGID", "ORIENTATION.SUCCESSIVE_ROT", "ORIENTATION.MATRIX", "ORIENTATION.VECTOR",
     "CRDSYS_OBJECT.MB", "CRDSYS_OBJECT.REF", "POINT_OBJECT.MB", "POINT_OBJECT.REF",
     "SURFACE.ELLIPSOID", "SURFACE.PLANE", "SURFACE.CYLINDER", "GROUP_MB",
-    "JOINT.FREE", "JOINT.SPHE", "JOINT.REVO", "JOINT.UNIV", "JOINT.TRAN", "JOINT.CYLI",
-    "JOINT.BRAC", "JOINT.FREE_ROT_DISP", "JOINT.UNIV_TRAN",
+  };
+  // The JOINT.* elements of the joint table, then the rest.
+  for (const JointTypeInfo& j : JointTypes()) v.push_back(j.element);
+  v.insert(v.end(), {
     "INITIAL.JOINT_POS", "INITIAL.JOINT_VEL", "INITIAL.JOINT_STATUS", "INITIAL.MB_VEL", "STATE.JOINT",
     "RANGE_OF_MOTION",
     "RESTRAINT.CARDAN", "RESTRAINT.JOINT", "RESTRAINT.SIX_DOF", "RESTRAINT.POINT",
@@ -90,7 +93,9 @@ const std::vector<std::string_view> kSystemContent = {
     "OUTPUT_RESTRAINT", "OUTPUT_SENSOR", "OUTPUT_SWITCH", "OUTPUT_JOINT_DOF",
     "INJURY.HIC", "INJURY.CONTIGUOUS_3MS", "INJURY.CUMULATIVE_3MS", "INJURY.VC",
     "INJURY.LOAD_CELL", "INJURY.NIJ", "INJURY.NKM", "INJURY.NIC", "INJURY.FNIC", "INJURY.CTI", "INJURY.FFC",
-    "BELT", "FE_MODEL", "ROAD.ANALYTIC"};
+    "BELT", "FE_MODEL", "ROAD.ANALYTIC"});
+  return v;
+}
 
 // Top level of a user deck: control elements, systems and everything a system may hold
 // (environment functions, contacts between systems, outputs).
@@ -98,7 +103,8 @@ std::vector<std::string_view> RootContent() {
   std::vector<std::string_view> v = {"TYPEDEFS", "RUNID", "CONTROL_ALLOCATION",
                                      "CONTROL_ANALYSIS.TIME", "CONTROL_OUTPUT",
                                      "SYSTEM.REF_SPACE", "SYSTEM.MODEL"};
-  v.insert(v.end(), kSystemContent.begin(), kSystemContent.end());
+  const std::vector<std::string_view> system = SystemContent();
+  v.insert(v.end(), system.begin(), system.end());
   return v;
 }
 
@@ -275,7 +281,7 @@ std::vector<ElementSpec> BuildSchema() {
                           "functions of the environment",
                .ref_class = kRefSystem,
                .attributes = Named({}),
-               .children = kSystemContent,
+               .children = SystemContent(),
                .is_system = true,
                .group = "Systems"});
   s.push_back({.name = "SYSTEM.MODEL",
@@ -283,7 +289,7 @@ std::vector<ElementSpec> BuildSchema() {
                           "reference space or from a body of another system",
                .ref_class = kRefSystem,
                .attributes = Named({}),
-               .children = kSystemContent,
+               .children = SystemContent(),
                .is_system = true,
                .group = "Systems"});
 
@@ -415,16 +421,8 @@ std::vector<ElementSpec> BuildSchema() {
                .group = "Surfaces"});
 
   // ---------------------------------------------------------------- Joints
-  s.push_back(Joint("JOINT.FREE", "Six degrees of freedom: D1 D2 D3 translation, R1 R2 R3 rotation"));
-  s.push_back(Joint("JOINT.SPHE", "Spherical joint: three rotations R1 R2 R3"));
-  s.push_back(Joint("JOINT.REVO", "Revolute joint: one rotation R1 about the local x axis"));
-  s.push_back(Joint("JOINT.UNIV", "Universal joint: rotations R1 (x) and R2 (y)"));
-  s.push_back(Joint("JOINT.TRAN", "Translational joint: one translation D1 along x"));
-  s.push_back(Joint("JOINT.CYLI", "Cylindrical joint: translation D1 along and rotation R1 about x"));
-  s.push_back(Joint("JOINT.BRAC", "Bracket joint: no degrees of freedom (rigid connection)"));
-  s.push_back(Joint("JOINT.FREE_ROT_DISP", "Six degrees of freedom with the rotations applied "
-                                           "before the translations"));
-  s.push_back(Joint("JOINT.UNIV_TRAN", "Universal joint followed by a translation: R1 R2 D1"));
+  // One row per joint type of the joint table (joint_types.h).
+  for (const JointTypeInfo& j : JointTypes()) s.push_back(Joint(j.element, j.meaning));
   s.push_back({.name = "INITIAL.JOINT_POS",
                .meaning = "Initial joint position: translations D1..D3 and successive rotations "
                           "R1..R3 in the joint's order, or ORIENT; or generalised coordinates Q1..Q7",
@@ -975,24 +973,6 @@ std::vector<ElementSpec> BuildSchema() {
 const std::vector<ElementSpec>& Schema() {
   static const std::vector<ElementSpec> kSchema = BuildSchema();
   return kSchema;
-}
-
-const JointTypeInfo* FindJointType(std::string_view element) {
-  static const std::vector<JointTypeInfo> kJoints = {
-      {"JOINT.FREE", {"D1", "D2", "D3", "R1", "R2", "R3"}, 7},
-      {"JOINT.FREE_ROT_DISP", {"D1", "D2", "D3", "R1", "R2", "R3"}, 7},
-      {"JOINT.SPHE", {"R1", "R2", "R3"}, 4},
-      {"JOINT.REVO", {"R1"}, 1},
-      {"JOINT.UNIV", {"R1", "R2"}, 2},
-      {"JOINT.TRAN", {"D1"}, 1},
-      {"JOINT.CYLI", {"D1", "R1"}, 2},
-      {"JOINT.BRAC", {}, 0},
-      {"JOINT.UNIV_TRAN", {"R1", "R2", "D1"}, 3},
-  };
-  for (const JointTypeInfo& j : kJoints) {
-    if (j.element == element) return &j;
-  }
-  return nullptr;
 }
 
 const TableSpec* FindTableSpec(std::string_view type) {

@@ -15,12 +15,16 @@ joints, outer surface, fracture switches, restraints, contacts, outputs and inju
 criteria (SPEC.md is the working specification).
 """
 
+import json
 import math
 import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 MODELS = HERE.parent
+# The joint types of the deck language (degrees of freedom, primitives), written from the joint
+# table in libcore by `manikin-deckref --joint-types` (a test keeps the file current).
+JOINT_TYPES = {j["element"]: j for j in json.loads((MODELS / "joint_types.json").read_text())["joint_types"]}
 
 SOURCES = {
     "T5.1": "seed Table 5.1, mid-size male: stature 1.74 m, weight 75.7 kg",
@@ -1134,14 +1138,12 @@ def pedestrian_system(w, sys_id=1, name="Pedestrian_50th", position=(0.0, 0.0), 
             attrs += [(k, v) for k, v in STANDING[j]]
             w.empty("INITIAL.JOINT_POS", attrs, 2)
             continue
-        if b["type"] == "FREE" and j == "Human_jnt":
-            attrs += [("D1", "0"), ("D2", "0"), ("D3", num(Z_HIP)), ("R1", "0"), ("R2", "0"), ("R3", "0")]
-        elif b["type"] in ("FREE", "SPHE"):
-            attrs += [("R1", "0"), ("R2", "0"), ("R3", "0")]
-        elif b["type"] == "UNIV":
-            attrs += [("R1", "0"), ("R2", "0")]
+        dofs = JOINT_TYPES["JOINT." + b["type"]]["dofs"]
+        if j == "Human_jnt":
+            # every degree of freedom of the root joint: the hips at their height, the rest at zero
+            attrs += [(d, num(Z_HIP) if d == "D3" else "0") for d in dofs]
         else:
-            attrs += [("R1", "0")]
+            attrs += [(d, "0") for d in dofs if d.startswith("R")]
         w.empty("INITIAL.JOINT_POS", attrs, 2)
     w.comment("Fracture: disable these to keep the legs intact", 2)
     for joint, label, bone in FRACTURE:

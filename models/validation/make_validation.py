@@ -27,6 +27,7 @@ it travels along (-sin a, -cos a, 0).
 """
 
 import importlib.util
+import json
 import math
 import sys
 import xml.etree.ElementTree as ET
@@ -35,6 +36,9 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 MODELS = HERE.parent
+# The joint types of the deck language (degrees of freedom, primitives), written from the joint
+# table in libcore by `manikin-deckref --joint-types` (a test keeps the file current).
+JOINT_TYPES = {j["element"]: j for j in json.loads((MODELS / "joint_types.json").read_text())["joint_types"]}
 INC = MODELS / "h_ped50el_inc.xml"
 USR = MODELS / "h_ped50el_usr.xml"
 
@@ -286,31 +290,25 @@ class Geometry:
 
     def _child_pose(self, j):
         p1, r1 = self._frame1(j)
-        kind = j.tag.split(".", 1)[1]
         ip = self.joint_pos.get(j.get("NAME"))
         val = {k: (number_list(ip.get(k), j.get("NAME"))[0] if ip is not None and ip.get(k) is not None else 0.0)
                for k in ("D1", "D2", "D3", "R1", "R2", "R3")}
         if ip is not None and ip.get("ORIENT"):
             raise ModelError(f"INITIAL.JOINT_POS of {j.get('NAME')}: ORIENT is not read by the generator")
+        # frame 1 moved by the joint's primitives (joint_types.json), in the order the motion is applied
         d, r = [0.0, 0.0, 0.0], IDENTITY
-        if kind in ("FREE", "FREE_ROT_DISP"):
-            d = [val["D1"], val["D2"], val["D3"]]
-            r = matmul(matmul(rot("X", val["R1"]), rot("Y", val["R2"])), rot("Z", val["R3"]))
-            if kind == "FREE_ROT_DISP":
-                d = matvec(r, d)
-        elif kind == "SPHE":
-            r = matmul(matmul(rot("X", val["R1"]), rot("Y", val["R2"])), rot("Z", val["R3"]))
-        elif kind == "UNIV":
-            r = matmul(rot("X", val["R1"]), rot("Y", val["R2"]))
-        elif kind == "REVO":
-            r = rot("X", val["R1"])
-        elif kind == "TRAN":
-            d = [val["D1"], 0.0, 0.0]
-        elif kind == "CYLI":
-            d, r = [val["D1"], 0.0, 0.0], rot("X", val["R1"])
-        elif kind == "UNIV_TRAN":
-            r = matmul(rot("X", val["R1"]), rot("Y", val["R2"]))
-            d = matvec(r, [val["D1"], 0.0, 0.0])
+        for prim in JOINT_TYPES[j.tag]["primitives"]:
+            kind, dofs = prim["primitive"], prim["dofs"]
+            step_d, step_r = [0.0, 0.0, 0.0], IDENTITY
+            if kind in ("FREE", "SPHERICAL"):  # translations (FREE) in the input frame, then R1 R2 R3
+                rots = [val[k] for k in dofs if k.startswith("R")]
+                step_r = matmul(matmul(rot("X", rots[0]), rot("Y", rots[1])), rot("Z", rots[2]))
+                step_d = [val[k] for k in dofs if k.startswith("D")] or step_d
+            elif kind.startswith("REVOLUTE_"):
+                step_r = rot(kind[-1], val[dofs[0]])
+            elif kind.startswith("PRISMATIC_"):
+                step_d["XYZ".index(kind[-1])] = val[dofs[0]]
+            d, r = add(d, matvec(r, step_d)), matmul(r, step_r)
         # frame 2 = frame 1 moved by the joint; the body follows from frame 2's place on it
         p2, r2 = add(p1, matvec(r1, d)), matmul(r1, r)
         c2 = j.find("CRDSYS_OBJECT_2.MB")

@@ -18,6 +18,7 @@ std::optional<Model> Compiler::Run() {
   }
   CollectJoints();
   BuildTree();
+  BuildJointDofLayout(model_);  // the joint table's layout, read by the passes below
   Control();
   InitialState();
   SystemVelocities();
@@ -32,7 +33,6 @@ std::optional<Model> Compiler::Run() {
   Contacts();
   Outputs();
   if (diag_.error_count() > errors_before) return std::nullopt;
-  BuildJointDofLayout(model_);
   return std::move(model_);
 }
 

@@ -83,23 +83,6 @@ struct Frame {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
 };
 
-// The primitives of each joint type, in the order the motion is applied.
-inline std::vector<Primitive> Primitives(std::string_view type) {
-  if (type == "JOINT.FREE") return {Primitive::kFree};
-  if (type == "JOINT.SPHE") return {Primitive::kSpherical};
-  if (type == "JOINT.REVO") return {Primitive::kRevoluteX};
-  if (type == "JOINT.UNIV") return {Primitive::kRevoluteX, Primitive::kRevoluteY};
-  if (type == "JOINT.TRAN") return {Primitive::kPrismaticX};
-  if (type == "JOINT.CYLI") return {Primitive::kPrismaticX, Primitive::kRevoluteX};
-  if (type == "JOINT.BRAC") return {Primitive::kFixed};
-  if (type == "JOINT.FREE_ROT_DISP")
-    return {Primitive::kSpherical, Primitive::kPrismaticX, Primitive::kPrismaticY,
-            Primitive::kPrismaticZ};
-  if (type == "JOINT.UNIV_TRAN")
-    return {Primitive::kRevoluteX, Primitive::kRevoluteY, Primitive::kPrismaticX};
-  return {};
-}
-
 class Compiler {
  public:
   Compiler(const DeckIndex& ix, Diagnostics& diag) : ix_(ix), diag_(diag) {}

@@ -112,8 +112,8 @@ void Compiler::Motions() {
       if (it == link_of.end()) {
         diag_.Error(
             loc,
-            attr + ": " + model_.joint_type[j] + " '" + model_.joint_name[j] + "' has no scalar " +
-                dof +
+            attr + ": " + std::string(JointTypeName(model_.joint_type[j])) + " '" +
+                model_.joint_name[j] + "' has no scalar " + dof +
                 " to prescribe (rotations of spherical and free joints cannot be prescribed; use "
                 "revolute or universal joints)");
         continue;
@@ -292,8 +292,8 @@ void Compiler::Restraints() {
         if (c == kNoElement) continue;
         if (k >= ndof) {
           diag_.Error(ix_.Loc(e, *n.FindAttribute(q + "_CHAR")),
-                      q + "_CHAR: " + model_.joint_type[r.joint] + " '" +
-                          model_.joint_name[r.joint] + "' has " + std::to_string(ndof) +
+                      q + "_CHAR: " + std::string(JointTypeName(model_.joint_type[r.joint])) +
+                          " '" + model_.joint_name[r.joint] + "' has " + std::to_string(ndof) +
                           " degrees of freedom");
           ok = false;
           continue;

@@ -360,7 +360,7 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
       }
     }
     for (JointIndex j : joints) {
-      const std::vector<std::string> dofs = JointDofNames(model_.joint_type[j]);
+      const std::vector<std::string>& dofs = JointDofNames(model_.joint_type[j]);
       for (size_t k = 0; k < dofs.size(); ++k) {
         const bool rot = dofs[k][0] == 'R';
         const char* unit = sub == 0   ? (rot ? "rad" : "m")

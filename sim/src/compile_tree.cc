@@ -41,7 +41,7 @@ void Compiler::CollectJoints() {
   for (ElementIndex e = 0; e < static_cast<ElementIndex>(ix_.elements().size()); ++e) {
     const std::string& tag = ix_.at(e).node->name;
     if (tag == "BODY.RIGID") bodies_.push_back(e);
-    if (Primitives(tag).empty()) continue;
+    if (FindJointType(tag) == nullptr) continue;
     const auto parent = FrameOf(e, "CRDSYS_OBJECT_1.MB", "CRDSYS_OBJECT_1.REF");
     const auto child = FrameOf(e, "CRDSYS_OBJECT_2.MB", "");
     if (!parent || !child) {
@@ -90,7 +90,8 @@ void Compiler::AddJoint(const JointInfo& j) {
   const Node& n = *ix_.at(j.element).node;
   model_.joint_name.emplace_back(Trim(n.Value("NAME")));
   model_.joint_path.push_back(ix_.Path(j.element));
-  model_.joint_type.push_back(n.name);
+  const JointTypeInfo& type = *FindJointType(n.name);  // CollectJoints took joints only
+  model_.joint_type.push_back(type.type);
   model_.joint_loc.push_back(ix_.Loc(j.element));
   joint_index_[j.element] = ji;
 
@@ -103,18 +104,15 @@ void Compiler::AddJoint(const JointInfo& j) {
     parent_link = model_.body_link[pb];
     X_tree = X_J1_parentbody * model_.body_X_link[pb];
   }
-  std::vector<Primitive> prims = Primitives(n.name);
-  if (n.name == "JOINT.FREE" && prescribed_joints_.count(j.element)) {
-    // Same degrees of freedom (translation in frame 1, then rotation), as scalar axes that
-    // a MOTION element can drive.
-    prims = {Primitive::kPrismaticX, Primitive::kPrismaticY, Primitive::kPrismaticZ,
-             Primitive::kSpherical};
-  }
+  // A joint driven by a MOTION element has its degrees of freedom as scalar axes that the
+  // functions can drive (the table's driven form: a FREE joint's translations).
+  const std::vector<JointPrimitive>& prims =
+      type.PrimitivesFor(prescribed_joints_.count(j.element) > 0);
   model_.joint_first_link.push_back(model_.nlink());
   model_.joint_nlinks.push_back(static_cast<int>(prims.size()));
   LinkIndex link = parent_link;
   for (size_t k = 0; k < prims.size(); ++k) {
-    link = model_.AddLink(link, prims[k], k == 0 ? X_tree : SpatialTransform{}, ji);
+    link = model_.AddLink(link, prims[k].primitive, k == 0 ? X_tree : SpatialTransform{}, ji);
   }
 
   // The child body: its frame relative to J2 (the last link's frame).
@@ -235,42 +233,34 @@ void Compiler::JointPosition(ElementIndex e, JointIndex j) {
       return;
     }
   }
-  const Eigen::Vector3d d(Number(ix_, e, "D1", 0), Number(ix_, e, "D2", 0),
-                          Number(ix_, e, "D3", 0));
+  // The joint's degrees of freedom in the table's order, 0 where not given.
+  const JointTypeInfo& info = GetJointType(model_.joint_type[j]);
+  std::vector<double> x(info.dofs.size());
+  for (size_t k = 0; k < x.size(); ++k) x[k] = Number(ix_, e, info.dofs[k], 0);
+  const auto value = [&](int dof) { return dof < 0 ? 0.0 : x[dof]; };
+  // A three-rotation primitive takes the successive rotation R1..R3 (or ORIENT) as one.
   const std::array<double, 3> r = {Number(ix_, e, "R1", 0), Number(ix_, e, "R2", 0),
                                    Number(ix_, e, "R3", 0)};
   Eigen::Matrix3d R = SuccessiveRotation({0, 1, 2}, r);
   if (n.Has("ORIENT")) R = CompileOrientation(ix_, Ref(ix_, e, "ORIENT", kRefOrientation));
   const Eigen::Quaterniond Q(R);
-  // Each primitive takes the coordinate of its axis: rotations from R1..R3 (or the
-  // whole rotation for spherical and free primitives), translations from D1..D3.
-  int rot = 0;
+  // Each primitive coordinate takes the degree of freedom the table gives it.
   for (int k = 0; k < model_.joint_nlinks[j]; ++k) {
     const LinkIndex l = model_.joint_first_link[j] + k;
+    const std::array<int, 6>& dof = model_.link_dof[l];
     double* q = model_.q0.data() + model_.link_q[l];
     switch (model_.link_primitive[l]) {
       case Primitive::kFixed:
-        break;
-      case Primitive::kRevoluteX:
-      case Primitive::kRevoluteY:
-      case Primitive::kRevoluteZ:
-        q[0] = r[rot++];
-        break;
-      case Primitive::kPrismaticX:
-        q[0] = d[0];
-        break;
-      case Primitive::kPrismaticY:
-        q[0] = d[1];
-        break;
-      case Primitive::kPrismaticZ:
-        q[0] = d[2];
         break;
       case Primitive::kSpherical:
         q[0] = Q.w(), q[1] = Q.x(), q[2] = Q.y(), q[3] = Q.z();
         break;
       case Primitive::kFree:
-        q[0] = d[0], q[1] = d[1], q[2] = d[2];
+        q[0] = value(dof[0]), q[1] = value(dof[1]), q[2] = value(dof[2]);
         q[3] = Q.w(), q[4] = Q.x(), q[5] = Q.y(), q[6] = Q.z();
+        break;
+      default:  // revolute and prismatic axes
+        q[0] = value(dof[0]);
         break;
     }
   }

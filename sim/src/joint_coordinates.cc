@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "manikin/core/rotation.h"
 
@@ -9,107 +10,62 @@ namespace manikin::sim {
 
 namespace {
 
-int IndexOf(const std::vector<std::string>& names, const char* name) {
-  const auto it = std::find(names.begin(), names.end(), name);
-  return it == names.end() ? -1 : static_cast<int>(it - names.begin());
-}
-
-const char* kRotation[3] = {"R1", "R2", "R3"};
-const char* kTranslation[3] = {"D1", "D2", "D3"};
-
 Eigen::Matrix3d QuaternionMatrix(const double* q) {
   return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
 }
 
-// Visits the primitives of joint j with the indices of the degrees of freedom they carry:
-// f(link, dof index of each of the primitive's coordinates (translations first for free)).
-std::array<int, 6> PrimitiveDofs(const Model& m, LinkIndex l, const std::vector<std::string>& names,
-                                 int& rot);
-
+// Visits the primitives of joint j: f(link, the degree of freedom of each of the primitive's
+// coordinates (translations first for free), from the model's layout).
 template <typename F>
-void ForEachPrimitive(const Model& m, JointIndex j, const std::vector<std::string>& names, F&& f) {
-  const bool laid_out = m.link_dof.size() == static_cast<size_t>(m.nlink());
-  int rot = 0;
+void ForEachPrimitive(const Model& m, JointIndex j, F&& f) {
   for (int k = 0; k < m.joint_nlinks[j]; ++k) {
     const LinkIndex l = m.joint_first_link[j] + k;
-    f(l, laid_out ? m.link_dof[l] : PrimitiveDofs(m, l, names, rot));
+    f(l, m.link_dof[l]);
   }
-}
-
-// The degree of freedom (index into `names`) of each coordinate of link l's primitive;
-// `rot` counts the joint's rotations so far (a universal joint's second axis is R2).
-std::array<int, 6> PrimitiveDofs(const Model& m, LinkIndex l, const std::vector<std::string>& names,
-                                 int& rot) {
-  std::array<int, 6> dof = {-1, -1, -1, -1, -1, -1};
-  switch (m.link_primitive[l]) {
-    case Primitive::kFixed:
-      break;
-    case Primitive::kRevoluteX:
-    case Primitive::kRevoluteY:
-    case Primitive::kRevoluteZ:
-      dof[0] = IndexOf(names, kRotation[std::min(rot++, 2)]);
-      break;
-    case Primitive::kPrismaticX:
-      dof[0] = IndexOf(names, "D1");
-      break;
-    case Primitive::kPrismaticY:
-      dof[0] = IndexOf(names, "D2");
-      break;
-    case Primitive::kPrismaticZ:
-      dof[0] = IndexOf(names, "D3");
-      break;
-    case Primitive::kSpherical:
-      for (int a = 0; a < 3; ++a) dof[a] = IndexOf(names, kRotation[a]);
-      break;
-    case Primitive::kFree:
-      for (int a = 0; a < 3; ++a) dof[a] = IndexOf(names, kTranslation[a]);
-      for (int a = 0; a < 3; ++a) dof[3 + a] = IndexOf(names, kRotation[a]);
-      break;
-  }
-  return dof;
-}
-
-// The number of degrees of freedom of joint j.
-size_t JointNdof(const Model& m, JointIndex j) {
-  return m.joint_ndof.size() == m.joint_name.size() ? static_cast<size_t>(m.joint_ndof[j])
-                                                    : JointDofNames(m.joint_type[j]).size();
-}
-
-const std::vector<std::string> kNoNames;
-
-// The names are needed only for a model without its layout.
-const std::vector<std::string>& NamesIfNeeded(const Model& m, JointIndex j) {
-  return m.link_dof.size() == static_cast<size_t>(m.nlink()) ? kNoNames
-                                                             : JointDofNames(m.joint_type[j]);
 }
 
 }  // namespace
 
-const std::vector<std::string>& JointDofNames(const std::string& type) {
-  static const std::vector<std::string> kFree = {"D1", "D2", "D3", "R1", "R2", "R3"},
-                                        kSphe = {"R1", "R2", "R3"}, kRevo = {"R1"},
-                                        kUniv = {"R1", "R2"}, kTran = {"D1"}, kCyli = {"D1", "R1"},
-                                        kUnivTran = {"R1", "R2", "D1"}, kNone = {};
-  if (type == "JOINT.FREE" || type == "JOINT.FREE_ROT_DISP") return kFree;
-  if (type == "JOINT.SPHE") return kSphe;
-  if (type == "JOINT.REVO") return kRevo;
-  if (type == "JOINT.UNIV") return kUniv;
-  if (type == "JOINT.TRAN") return kTran;
-  if (type == "JOINT.CYLI") return kCyli;
-  if (type == "JOINT.UNIV_TRAN") return kUnivTran;
-  return kNone;
+const std::vector<std::string>& JointDofNames(JointType type) {
+  // The names of the joint table as strings, once per type.
+  static const std::vector<std::vector<std::string>> kNames = [] {
+    std::vector<std::vector<std::string>> v;
+    for (const JointTypeInfo& info : JointTypes())
+      v.emplace_back(info.dofs.begin(), info.dofs.end());
+    return v;
+  }();
+  return kNames[static_cast<size_t>(type)];
 }
+
+namespace {
+
+// Whether the links of joint j carry exactly the primitives `prims`.
+bool LinksAre(const Model& m, JointIndex j, const std::vector<JointPrimitive>& prims) {
+  if (static_cast<int>(prims.size()) != m.joint_nlinks[j]) return false;
+  for (int k = 0; k < m.joint_nlinks[j]; ++k) {
+    if (m.link_primitive[m.joint_first_link[j] + k] != prims[k].primitive) return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 void BuildJointDofLayout(Model& m) {
   std::vector<std::array<int, 6>> link_dof(m.nlink());
   std::vector<int> ndof(m.joint_name.size());
   for (JointIndex j = 0; j < static_cast<JointIndex>(m.joint_name.size()); ++j) {
-    const std::vector<std::string>& names = JointDofNames(m.joint_type[j]);
-    ndof[j] = static_cast<int>(names.size());
-    int rot = 0;
+    // The joint's links are the table's primitives, or its driven form (MOTION.JOINT_*).
+    const JointTypeInfo& info = GetJointType(m.joint_type[j]);
+    const bool plain = LinksAre(m, j, info.primitives);
+    if (!plain && !LinksAre(m, j, info.PrimitivesFor(true))) {
+      throw std::invalid_argument("BuildJointDofLayout: the links of joint '" + m.joint_name[j] +
+                                  "' are not the primitives of " + std::string(info.element));
+    }
+    const std::vector<JointPrimitive>& prims = info.PrimitivesFor(!plain);
+    ndof[j] = static_cast<int>(info.dofs.size());
     for (int k = 0; k < m.joint_nlinks[j]; ++k) {
       const LinkIndex l = m.joint_first_link[j] + k;
-      link_dof[l] = PrimitiveDofs(m, l, names, rot);
+      std::copy(prims[k].dof.begin(), prims[k].dof.end(), link_dof[l].begin());
     }
   }
   m.link_dof = std::move(link_dof);
@@ -186,8 +142,7 @@ BallAngles CalcBallAngles(const double* q_rot, const double* omega) {
 
 void CalcJointDofs(const Model& m, const Eigen::VectorXd& q, const Eigen::VectorXd& v, JointIndex j,
                    std::vector<double>& values, std::vector<double>* rates) {
-  const std::vector<std::string>& names = NamesIfNeeded(m, j);
-  const size_t n = JointNdof(m, j);
+  const size_t n = static_cast<size_t>(m.joint_ndof[j]);
   values.assign(n, 0.0);
   if (rates) rates->assign(n, 0.0);
   auto set = [&](int dof, double value, double rate) {
@@ -195,7 +150,7 @@ void CalcJointDofs(const Model& m, const Eigen::VectorXd& q, const Eigen::Vector
     values[dof] = value;
     if (rates) (*rates)[dof] = rate;
   };
-  ForEachPrimitive(m, j, names, [&](LinkIndex l, const std::array<int, 6>& dof) {
+  ForEachPrimitive(m, j, [&](LinkIndex l, const std::array<int, 6>& dof) {
     const double* ql = q.data() + m.link_q[l];
     const double* vl = v.data() + m.link_v[l];
     const Primitive p = m.link_primitive[l];
@@ -217,12 +172,11 @@ void CalcJointDofs(const Model& m, const Eigen::VectorXd& q, const Eigen::Vector
 
 void CalcJointDofAccelerations(const Model& m, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                                const Eigen::VectorXd& qdd, JointIndex j, std::vector<double>& acc) {
-  const std::vector<std::string>& names = NamesIfNeeded(m, j);
-  acc.assign(JointNdof(m, j), 0.0);
+  acc.assign(static_cast<size_t>(m.joint_ndof[j]), 0.0);
   auto set = [&](int dof, double value) {
     if (dof >= 0) acc[dof] = value;
   };
-  ForEachPrimitive(m, j, names, [&](LinkIndex l, const std::array<int, 6>& dof) {
+  ForEachPrimitive(m, j, [&](LinkIndex l, const std::array<int, 6>& dof) {
     const double* ql = q.data() + m.link_q[l];
     const double* vl = v.data() + m.link_v[l];
     const double* al = qdd.data() + m.link_v[l];
@@ -262,9 +216,8 @@ void CalcJointDofAccelerations(const Model& m, const Eigen::VectorXd& q, const E
 
 void AddJointDofLoads(const Model& m, const Eigen::VectorXd& q, JointIndex j, const double* Q,
                       Eigen::VectorXd& tau) {
-  const std::vector<std::string>& names = NamesIfNeeded(m, j);
   auto load = [&](int dof) { return dof < 0 ? 0.0 : Q[dof]; };
-  ForEachPrimitive(m, j, names, [&](LinkIndex l, const std::array<int, 6>& dof) {
+  ForEachPrimitive(m, j, [&](LinkIndex l, const std::array<int, 6>& dof) {
     const Primitive p = m.link_primitive[l];
     const int iv = m.link_v[l];
     if (p == Primitive::kFixed) return;

@@ -609,7 +609,7 @@ std::vector<JointDofs> CalcJntposJoints(const Model& m, const State& s) {
     const std::vector<std::string>& names = JointDofNames(m.joint_type[j]);
     if (names.empty()) continue;
     CalcJointDofs(m, s.q, s.v, j, x, nullptr);
-    JointDofs jd{m.joint_path[j], m.joint_type[j], {}};
+    JointDofs jd{m.joint_path[j], std::string(JointTypeName(m.joint_type[j])), {}};
     for (size_t k = 0; k < names.size(); ++k) jd.dofs.emplace_back(names[k], x[k]);
     joints.push_back(std::move(jd));
   }

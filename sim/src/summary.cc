@@ -130,7 +130,8 @@ std::string FormatModelSummary(const ModelSummary& x) {
   o << "\njoints: " << x.total.njoint << " with " << x.total.ndof << " degrees of freedom, "
     << x.nlocked << " locked at the start";
   for (size_t k = 0; k < x.joints_by_type.size(); ++k) {
-    o << (k ? ", " : ": ") << x.joints_by_type[k].first << " " << x.joints_by_type[k].second;
+    o << (k ? ", " : ": ") << JointTypeName(x.joints_by_type[k].first) << " "
+      << x.joints_by_type[k].second;
   }
   o << "\n";
 

@@ -266,7 +266,8 @@ TEST(RestraintTest, JointDofsRoundTrip) {
     // Only the degrees of freedom the joint type has (the checker refuses the others).
     std::string pos, vel;
     double rate = 0.7;
-    for (const std::string& dof : JointDofNames(std::string("JOINT.") + type)) {
+    for (std::string_view name : FindJointType(std::string("JOINT.") + type)->dofs) {
+      const std::string dof(name);
       pos += " " + dof + "=\"" + std::to_string(given.at(dof)) + "\"";
       vel += " " + rate_of.at(dof) + "=\"" + std::to_string(rate) + "\"";
       rate = -(std::abs(rate) + 0.1);
@@ -284,7 +285,7 @@ TEST(RestraintTest, JointDofsRoundTrip) {
 )");
     ASSERT_TRUE(c.model) << type << "\n" << Lines(c.diag);
     const Model& m = *c.model;
-    const std::vector<std::string> names = JointDofNames(m.joint_type[0]);
+    const std::vector<std::string>& names = JointDofNames(m.joint_type[0]);
     State s = MakeInitialState(m);
     std::vector<double> x, xd;
     CalcJointDofs(m, s.q, s.v, 0, x, &xd);

@@ -10,7 +10,7 @@
 //   /Ped/Weld_jnt JOINT.BRAC
 //
 // Translations D1 D2 D3 are in m, successive rotations R1 R2 R3 in rad; which of them a
-// joint has depends on its type (FindJointType in schema.h). Numbers are written in the
+// joint has depends on its type (FindJointType in joint_types.h). Numbers are written in the
 // shortest form that reads back to the same double. The writer writes a frame at once and
 // flushes it; the reader drops a last frame that the writer did not finish and says so in a
 // warning, so that a run that stops early still gives its last complete posture.

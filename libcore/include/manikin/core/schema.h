@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "manikin/core/joint_types.h"  // the JOINT.* elements (FindJointType)
+
 namespace manikin {
 
 enum class ValueType {
@@ -150,16 +152,6 @@ const std::vector<ElementSpec>& Schema();
 const ElementSpec* FindElementSpec(std::string_view name);
 const AttributeSpec* FindAttributeSpec(const ElementSpec& e, std::string_view name);
 std::string_view ValueTypeName(ValueType t);
-
-// Degrees of freedom of each joint type, in the order INITIAL.JOINT_POS names them
-// (D1..D3 translations, R1..R3 successive rotations), and how many generalised
-// coordinates (Q1..Qn) the type has. Empty dofs and q_count 0 for JOINT.BRAC.
-struct JointTypeInfo {
-  std::string_view element;
-  std::vector<std::string_view> dofs;
-  int q_count = 0;
-};
-const JointTypeInfo* FindJointType(std::string_view element);
 
 // Columns of the CDATA tables: the table type and the kind of each column.
 struct TableSpec {

@@ -5,15 +5,9 @@
 // spherical and free primitives); this module converts between the two, for restraints on
 // joint degrees of freedom (RESTRAINT.JOINT), OUTPUT_JOINT_DOF and the JNTPOS file.
 //
-// Per joint type, the degrees of freedom in order (Q1, Q2, ... of RESTRAINT.JOINT):
-//   JOINT.FREE, JOINT.FREE_ROT_DISP   D1 D2 D3 R1 R2 R3
-//   JOINT.SPHE                        R1 R2 R3
-//   JOINT.REVO                        R1
-//   JOINT.UNIV                        R1 R2
-//   JOINT.TRAN                        D1
-//   JOINT.CYLI                        D1 R1
-//   JOINT.UNIV_TRAN                   R1 R2 D1
-//   JOINT.BRAC                        (none)
+// The degrees of freedom of each joint type, in order (Q1, Q2, ... of RESTRAINT.JOINT), and
+// which primitive coordinate carries each, are those of the joint table (JointTypes() in
+// manikin/core/joint_types.h).
 // Three rotations are the successive x-y-z angles of the primitive's quaternion; their
 // rates and loads map through the Cardan rate matrix E (see CardanRateMatrix).
 
@@ -25,12 +19,12 @@
 
 namespace manikin::sim {
 
-// Names of the degrees of freedom of a joint type, in order; empty for unknown types.
-const std::vector<std::string>& JointDofNames(const std::string& joint_type);
+// Names of the degrees of freedom of a joint type, in order (the joint table's, as strings).
+const std::vector<std::string>& JointDofNames(JointType joint_type);
 
-// Fills model.joint_ndof and model.link_dof from the joint types and primitives, so that
-// the functions below need no name lookups in the step (they fall back to the names for a
-// model without them).
+// Fills model.joint_ndof and model.link_dof from the joint table, once the tree is built,
+// so that the functions below need no lookups in the step. Each joint's links must be the
+// table's primitives of its type (or their driven form); std::invalid_argument otherwise.
 void BuildJointDofLayout(Model& model);
 
 // For successive x-y-z angles phi, the matrix E(phi) with w = E * dphi/dt, w the angular

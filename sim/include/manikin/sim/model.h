@@ -16,24 +16,16 @@
 
 #include "manikin/core/diagnostics.h"
 #include "manikin/core/function.h"
+#include "manikin/core/joint_types.h"
 #include "manikin/core/spatial.h"
 #include "manikin/sim/elements.h"
 #include "manikin/sim/output.h"
 
 namespace manikin::sim {
 
-// The motion one joint primitive allows, in the coordinates of the link it moves.
-enum class Primitive {
-  kFixed,      // no motion (JOINT.BRAC)
-  kRevoluteX,  // rotation about x: q = angle [rad], v = rate [rad/s]
-  kRevoluteY,
-  kRevoluteZ,
-  kPrismaticX,  // translation along x: q = distance [m], v = rate [m/s]
-  kPrismaticY,
-  kPrismaticZ,
-  kSpherical,  // q = unit quaternion (w x y z), v = angular velocity in the link frame [rad/s]
-  kFree,       // q = (d [m] in the input frame, quaternion), v = [w; v_origin] in the link frame
-};
+// The motion one joint primitive allows (the enum is defined with the joint table in
+// libcore, manikin/core/joint_types.h), and its numbers of position and velocity coordinates.
+using Primitive = manikin::Primitive;
 int PrimitiveNq(Primitive p);
 int PrimitiveNv(Primitive p);
 // Motion subspace S (6 x nv) in link coordinates; constant for every primitive. At most six
@@ -87,7 +79,7 @@ struct Model {
   // ---- Joints (njoint): the deck's JOINT.* elements.
   std::vector<std::string> joint_name;  // NAME
   std::vector<std::string> joint_path;  // full path, e.g. /Ped/HipL_jnt
-  std::vector<std::string> joint_type;  // element name, e.g. JOINT.SPHE
+  std::vector<JointType> joint_type;    // the JOINT.* element (JointTypeName: JOINT.SPHE)
   std::vector<SourceLoc> joint_loc;
   std::vector<LinkIndex> joint_first_link;
   std::vector<int> joint_nlinks;

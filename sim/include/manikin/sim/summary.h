@@ -37,8 +37,8 @@ struct ModelSummary {
   std::vector<BodySummary> bodies;     // deck order
   std::vector<SystemSummary> systems;  // in the order their first body appears
   SystemSummary total;                 // all bodies and joints ("" name)
-  std::vector<std::pair<std::string, int>>
-      joints_by_type;  // JOINT.* element -> count, in the order first met
+  std::vector<std::pair<JointType, int>>
+      joints_by_type;  // joint type -> count, in the order first met
   int nlocked = 0;     // joints locked at the start
   std::vector<ContactSummary> contacts;
   int npairs = 0;
