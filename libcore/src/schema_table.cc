@@ -437,11 +437,15 @@ std::vector<ElementSpec> BuildSchema() {
                               Real("Q7", "", "Generalised coordinate 7"), Description()},
                .group = "Joints"});
   s.push_back({.name = "INITIAL.JOINT_VEL",
-               .meaning = "Initial joint velocity: V1..V3 along D1..D3, V4..V6 about R1..R3",
+               .meaning = "Initial joint velocity: V1..V3 the rates of D1..D3; V4..V6 the angular velocity "
+                          "of frame 2 relative to frame 1 in frame-1 axes, of which the joint takes the "
+                          "part its rotations can carry at the initial position (a warning gives the rest)",
                .attributes = {Ref("JOINT", kRefJoint, "Joint").Required(),
-                              Real("V1", "m/s", "Velocity of D1"), Real("V2", "m/s", "Velocity of D2"),
-                              Real("V3", "m/s", "Velocity of D3"), Real("V4", "rad/s", "Velocity of R1"),
-                              Real("V5", "rad/s", "Velocity of R2"), Real("V6", "rad/s", "Velocity of R3"),
+                              Real("V1", "m/s", "Rate of D1"), Real("V2", "m/s", "Rate of D2"),
+                              Real("V3", "m/s", "Rate of D3"),
+                              Real("V4", "rad/s", "Angular velocity of frame 2 relative to frame 1, frame-1 x"),
+                              Real("V5", "rad/s", "Angular velocity of frame 2 relative to frame 1, frame-1 y"),
+                              Real("V6", "rad/s", "Angular velocity of frame 2 relative to frame 1, frame-1 z"),
                               Description()},
                .group = "Joints"});
   s.push_back({.name = "INITIAL.MB_VEL",

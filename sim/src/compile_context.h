@@ -117,8 +117,10 @@ class Compiler {
 
   void JointPosition(ElementIndex e, JointIndex j);
 
-  // V1..V3: rates of D1..D3 (in the parent joint frame); V4..V6: angular velocity of the
-  // child joint frame relative to the parent one, in the parent joint frame.
+  // V1..V3: rates of D1..D3; V4..V6: angular velocity of the child joint frame relative to
+  // the parent one, in the parent joint frame, projected in least squares onto what the
+  // joint's rotations can carry at its initial position (a warning names the element and
+  // the residual when they cannot carry all of it, or a V1..V3 the joint has no D for).
   void JointVelocity(ElementIndex e, JointIndex j);
 
   // A function element as used by `user`: the FUNCTION.XY, scaled by every FUNC_MOD that

@@ -1,5 +1,7 @@
 // The tree: bodies and joints, the control element, initial joint positions and velocities.
 
+#include <cstdio>
+
 #include "compile_context.h"
 
 namespace manikin::sim::compile_detail {
@@ -141,20 +143,25 @@ void Compiler::AddJoint(const JointInfo& j) {
 }
 
 void Compiler::InitialState() {
-  for (ElementIndex e = 0; e < static_cast<ElementIndex>(ix_.elements().size()); ++e) {
-    const std::string& tag = ix_.at(e).node->name;
-    if (tag != "INITIAL.JOINT_POS" && tag != "INITIAL.JOINT_VEL" && tag != "INITIAL.JOINT_STATUS")
-      continue;
-    const ElementIndex je = Ref(ix_, e, "JOINT", kRefJoint);
-    const auto it = joint_index_.find(je);
-    if (it == joint_index_.end()) continue;  // unresolved or not compiled: reported elsewhere
-    const JointIndex j = it->second;
-    if (tag == "INITIAL.JOINT_STATUS") {
-      model_.joint_locked0[j] = Choice(ix_, e, "STATUS") == "LOCK";
-    } else if (tag == "INITIAL.JOINT_POS") {
-      JointPosition(e, j);
-    } else {
-      JointVelocity(e, j);
+  // Positions first: a joint velocity is projected at the joint's initial position, wherever
+  // its INITIAL.JOINT_VEL stands in the deck.
+  for (const bool velocities : {false, true}) {
+    for (ElementIndex e = 0; e < static_cast<ElementIndex>(ix_.elements().size()); ++e) {
+      const std::string& tag = ix_.at(e).node->name;
+      const bool is_vel = tag == "INITIAL.JOINT_VEL";
+      if (is_vel != velocities) continue;
+      if (!is_vel && tag != "INITIAL.JOINT_POS" && tag != "INITIAL.JOINT_STATUS") continue;
+      const ElementIndex je = Ref(ix_, e, "JOINT", kRefJoint);
+      const auto it = joint_index_.find(je);
+      if (it == joint_index_.end()) continue;  // unresolved or not compiled: reported elsewhere
+      const JointIndex j = it->second;
+      if (tag == "INITIAL.JOINT_STATUS") {
+        model_.joint_locked0[j] = Choice(ix_, e, "STATUS") == "LOCK";
+      } else if (tag == "INITIAL.JOINT_POS") {
+        JointPosition(e, j);
+      } else {
+        JointVelocity(e, j);
+      }
     }
   }
 }
@@ -267,46 +274,80 @@ void Compiler::JointPosition(ElementIndex e, JointIndex j) {
 }
 
 void Compiler::JointVelocity(ElementIndex e, JointIndex j) {
+  const JointTypeInfo& info = GetJointType(model_.joint_type[j]);
+  const std::string what =
+      "INITIAL.JOINT_VEL: " + std::string(info.element) + " '" + model_.joint_name[j] + "'";
   const Eigen::Vector3d vd(Number(ix_, e, "V1", 0), Number(ix_, e, "V2", 0),
-                           Number(ix_, e, "V3", 0));
+                           Number(ix_, e, "V3", 0));  // [m/s] rates of D1..D3
   const Eigen::Vector3d w(Number(ix_, e, "V4", 0), Number(ix_, e, "V5", 0),
-                          Number(ix_, e, "V6", 0));
-  int rot = 0;
+                          Number(ix_, e, "V6", 0));  // [rad/s] frame 2 in frame 1, frame-1 axes
+  // A translation rate the joint has no D for is dropped, with a warning.
+  for (int k = 0; k < 3; ++k) {
+    const std::string d = "D" + std::to_string(k + 1);
+    if (vd[k] != 0 && std::find(info.dofs.begin(), info.dofs.end(), d) == info.dofs.end()) {
+      diag_.Warning(ix_.Loc(e), what + " has no " + d + "; V" + std::to_string(k + 1) + " = " +
+                                    FormatRoundTrip(vd[k]) + " m/s is ignored");
+    }
+  }
+  // The angular velocity of frame 2 relative to frame 1 (frame-1 axes) per velocity
+  // coordinate of the joint at its initial position: column block R_1k S_k(angular) of
+  // link k, R_1k the rotation of link k's frame in frame 1 (the primitives follow each other
+  // with no offset inside a joint).
+  const LinkIndex first = model_.joint_first_link[j];
+  const LinkIndex last = first + model_.joint_nlinks[j] - 1;
+  const int v_first = model_.link_v[first];
+  const int nv = model_.link_v[last] + PrimitiveNv(model_.link_primitive[last]) - v_first;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3, nv);
+  std::vector<Eigen::Matrix3d> R_1k(model_.joint_nlinks[j]);
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   for (int k = 0; k < model_.joint_nlinks[j]; ++k) {
-    const LinkIndex l = model_.joint_first_link[j] + k;
+    const LinkIndex l = first + k;
+    const Primitive p = model_.link_primitive[l];
+    R = R * PrimitiveTransform(p, model_.q0.data() + model_.link_q[l]).R();
+    R_1k[k] = R;
+    A.middleCols(model_.link_v[l] - v_first, PrimitiveNv(p)) =
+        R * PrimitiveSubspace(p).topRows<3>();
+  }
+  // Least squares: the part of w the joint's rotations can carry.
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(nv);
+  if (nv > 0) x = A.completeOrthogonalDecomposition().solve(w);
+  const double residual = (A * x - w).norm();
+  if (residual > 1e-9 * w.norm()) {
+    const auto g = [](double v) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.6g", std::abs(v) < 1e-12 ? 0.0 : v);
+      return std::string(buf);
+    };
+    const Eigen::Vector3d applied = A * x;
+    diag_.Warning(ix_.Loc(e), what + " cannot carry the angular velocity V4 V5 V6 = (" + g(w[0]) +
+                                  " " + g(w[1]) + " " + g(w[2]) +
+                                  ") rad/s at its initial position; the part its rotations "
+                                  "can carry, (" +
+                                  g(applied[0]) + " " + g(applied[1]) + " " + g(applied[2]) +
+                                  ") rad/s, is applied (residual " + g(residual) + " rad/s)");
+  }
+  model_.v0.segment(v_first, nv) = x;
+  // Translations: each prismatic axis (and a free primitive's origin) takes the rate of the
+  // D the table gives it.
+  const auto rate = [&](int dof) { return dof < 0 ? 0.0 : vd[info.dofs[dof][1] - '1']; };
+  for (int k = 0; k < model_.joint_nlinks[j]; ++k) {
+    const LinkIndex l = first + k;
+    const std::array<int, 6>& dof = model_.link_dof[l];
     double* v = model_.v0.data() + model_.link_v[l];
-    const double* q = model_.q0.data() + model_.link_q[l];
     switch (model_.link_primitive[l]) {
-      case Primitive::kFixed:
-        break;
-      case Primitive::kRevoluteX:
-      case Primitive::kRevoluteY:
-      case Primitive::kRevoluteZ:
-        v[0] = w[rot++];
-        break;
       case Primitive::kPrismaticX:
-        v[0] = vd[0];
-        break;
       case Primitive::kPrismaticY:
-        v[0] = vd[1];
-        break;
       case Primitive::kPrismaticZ:
-        v[0] = vd[2];
+        v[0] = rate(dof[0]);
         break;
-      case Primitive::kSpherical: {
-        const Eigen::Matrix3d R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).toRotationMatrix();
-        Eigen::Map<Eigen::Vector3d> omega(v);
-        omega = R.transpose() * w;
-        break;
-      }
       case Primitive::kFree: {
-        // Link-frame angular velocity and origin velocity.
-        const Eigen::Matrix3d R = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).toRotationMatrix();
-        Eigen::Map<Eigen::Vector3d> omega(v), linear(v + 3);
-        omega = R.transpose() * w;
-        linear = R.transpose() * vd;
+        // The origin's velocity in link axes from d_dot in the input frame.
+        Eigen::Map<Eigen::Vector3d>(v + 3) =
+            R_1k[k].transpose() * Eigen::Vector3d(rate(dof[0]), rate(dof[1]), rate(dof[2]));
         break;
       }
+      default:
+        break;
     }
   }
 }

@@ -1,5 +1,6 @@
 add_executable(manikin_sim_tests
   compile_test.cc
+  compile_tree_test.cc
   h_ped50el_test.cc
   contact_test.cc
   dynamics_test.cc
