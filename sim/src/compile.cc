@@ -51,8 +51,8 @@ Eigen::Matrix3d CompileOrientation(const DeckIndex& ix, ElementIndex o) {
     const std::array<Axis, 3> axes = {AxisOf(Choice(ix, o, "AXIS_1"), 0),
                                       AxisOf(Choice(ix, o, "AXIS_2"), 1),
                                       AxisOf(Choice(ix, o, "AXIS_3"), 2)};
-    return SuccessiveRotation(
-        axes, {Number(ix, o, "R1", 0), Number(ix, o, "R2", 0), Number(ix, o, "R3", 0)});
+    return SuccessiveRotation(axes,
+                              {Number(ix, o, "R1"), Number(ix, o, "R2"), Number(ix, o, "R3")});
   }
   if (n.name == "ORIENTATION.MATRIX") {
     const auto m = Numbers(ix, o, "MATRIX", 9);

@@ -25,9 +25,12 @@ void Compiler::Surfaces() {
       sf.kind = n.name == "SURFACE.ELLIPSOID" ? SurfaceKind::kEllipsoid : SurfaceKind::kCylinder;
       f = FrameOf(e, "CRDSYS_OBJECT_1.MB", "CRDSYS_OBJECT_1.REF");
       sf.semi_axes = Vec3(ix_, e, "SEMI_AXIS");
-      sf.degree = Number(ix_, e, "DEGREE", 2.0);
-      sf.radius = Number(ix_, e, "RADIUS", 0.0);
-      sf.length = Number(ix_, e, "LENGTH", 0.0);
+      if (sf.kind == SurfaceKind::kEllipsoid) {
+        sf.degree = Number(ix_, e, "DEGREE");
+      } else {  // RADIUS and LENGTH are required
+        sf.radius = Number(ix_, e, "RADIUS", 0.0);
+        sf.length = Number(ix_, e, "LENGTH", 0.0);
+      }
     }
     if (!f) {
       diag_.Error(sf.loc, ix_.Describe(e) + " cannot be compiled: its body does not resolve");
@@ -146,8 +149,8 @@ void Compiler::Contacts() {
     ct.name = std::string(Trim(n.Value("NAME")));
     ct.path = ix_.Path(e);
     ct.loc = ix_.Loc(e);
-    ct.friction_coefficient = Number(ix_, e, "FRIC_COEF", 0.0);
-    ct.damping_coefficient = Number(ix_, e, "DAMP_COEF", 0.0);
+    ct.friction_coefficient = Number(ix_, e, "FRIC_COEF");
+    ct.damping_coefficient = Number(ix_, e, "DAMP_COEF");
     if (const ElementIndex f = Ref(ix_, e, "FRIC_FUNC", kRefFunction); f != kNoElement)
       ct.friction_function = UsedFunction(e, f);
     if (const ElementIndex f = Ref(ix_, e, "DAMP_AMP_FUNC", kRefFunction); f != kNoElement)

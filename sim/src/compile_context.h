@@ -11,14 +11,17 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "manikin/core/check.h"
 #include "manikin/core/geometry.h"
+#include "manikin/core/number.h"
 #include "manikin/core/output_file.h"
 #include "manikin/core/rotation.h"
+#include "manikin/core/schema.h"
 #include "manikin/core/text.h"
 #include "manikin/sim/compile.h"
 #include "manikin/sim/criteria.h"
@@ -39,7 +42,32 @@ inline std::optional<std::vector<double>> Numbers(const DeckIndex& ix, ElementIn
   return r.values;
 }
 
+// The value of a numeric attribute, or `fallback` when it is absent: for attributes whose
+// schema row has no default (the compiler's meaning of "not given" is stated at the call).
 inline double Number(const DeckIndex& ix, ElementIndex e, std::string_view attr, double fallback) {
+  const auto v = Numbers(ix, e, attr, 1);
+  return v ? (*v)[0] : fallback;
+}
+
+// The schema's default of attribute `attr` of element e's kind, as a number. A schema row
+// without a numeric default is a broken invariant of the compiler (it asked for one), not
+// bad input: std::logic_error naming the element and attribute.
+inline double SchemaDefault(const DeckIndex& ix, ElementIndex e, std::string_view attr) {
+  const std::string& element = ix.at(e).node->name;
+  const ElementSpec* spec = FindElementSpec(element);
+  const AttributeSpec* a = spec ? FindAttributeSpec(*spec, attr) : nullptr;
+  const std::optional<double> d = a ? ParseNumber(a->default_value) : std::nullopt;
+  if (!d) {
+    throw std::logic_error("SchemaDefault: the schema gives " + element + " " + std::string(attr) +
+                           " no numeric default (" __FILE__ ")");
+  }
+  return *d;
+}
+
+// The value of a numeric attribute, or the schema's default when it is absent (the one
+// place defaults are written is the schema table).
+inline double Number(const DeckIndex& ix, ElementIndex e, std::string_view attr) {
+  const double fallback = SchemaDefault(ix, e, attr);  // checked even when the value is given
   const auto v = Numbers(ix, e, attr, 1);
   return v ? (*v)[0] : fallback;
 }

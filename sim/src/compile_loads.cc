@@ -9,10 +9,12 @@ std::optional<PiecewiseLinear> Compiler::UsedFunction(ElementIndex user, Element
   if (!f) return std::nullopt;
   auto scale_of = [&](ElementIndex e) {
     FunctionScale s;
-    s.x_scale = Number(ix_, e, "X_SCALE", 1.0);
-    s.y_scale = Number(ix_, e, "Y_SCALE", 1.0);
-    s.x_offset = Number(ix_, e, "X_OFFSET", 0.0);
-    s.y_offset = Number(ix_, e, "Y_OFFSET", 0.0);
+    s.x_scale = Number(ix_, e, "X_SCALE");
+    s.y_scale = Number(ix_, e, "Y_SCALE");
+    // FUNC_MOD scales only; FUNC_USAGE.2D also offsets.
+    const bool offsets = ix_.at(e).node->name == "FUNC_USAGE.2D";
+    s.x_offset = offsets ? Number(ix_, e, "X_OFFSET") : 0.0;
+    s.y_offset = offsets ? Number(ix_, e, "Y_OFFSET") : 0.0;
     return s;
   };
   for (ElementIndex e = 0; e < static_cast<ElementIndex>(ix_.elements().size()); ++e) {
@@ -218,7 +220,7 @@ std::optional<LoadCharacteristic> Compiler::Characteristic(ElementIndex user, El
                                      : HysteresisModel::kNone;
   ch.hysteresis_slope = Number(ix_, c, "HYS_SLOPE", 0.0);
   ch.elastic_limit = Number(ix_, c, "ELAS_LIMIT", 0.0);
-  ch.damping_coefficient = Number(ix_, c, "DAMP_COEF", 0.0);
+  ch.damping_coefficient = Number(ix_, c, "DAMP_COEF");
   if (n.Has("UNLOAD_FUNC") && ch.hysteresis_model == HysteresisModel::kNone &&
       warned_unload_.insert(c).second) {
     diag_.Warning(ix_.Loc(c, *n.FindAttribute("UNLOAD_FUNC")),

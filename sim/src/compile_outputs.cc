@@ -138,7 +138,7 @@ void Compiler::Injuries() {
       switch (inj.kind) {
         case InjuryKind::kHic:
           input("OUTPUT_ACC", "LIN_ACC", false);
-          inj.window = Number(ix_, e, "TIME_WINDOW", 0.036);
+          inj.window = Number(ix_, e, "TIME_WINDOW");
           break;
         case InjuryKind::kContiguous3ms:
         case InjuryKind::kCumulative3ms:
@@ -147,8 +147,8 @@ void Compiler::Injuries() {
         case InjuryKind::kVc:
           input("OUTPUT_DISP", "", true);
           inj.chest_depth = Number(ix_, e, "CHEST_DEPTH", 0.0);
-          inj.scale = Number(ix_, e, "SCALE_FACTOR", 1.0);
-          inj.deform_const = Number(ix_, e, "DEFORM_CONST", 1.0);
+          inj.scale = Number(ix_, e, "SCALE_FACTOR");
+          inj.deform_const = Number(ix_, e, "DEFORM_CONST");
           break;
         case InjuryKind::kLoadCell: {
           input("OUTPUT_LOAD", "", false);
@@ -161,7 +161,7 @@ void Compiler::Injuries() {
           input("OUTPUT_FORCE", "FORCE", false);
           input("OUTPUT_TORQUE", "TORQUE", false);
           inj.option = Choice(ix_, e, inj.kind == InjuryKind::kFnic ? "COMPONENT" : "LOAD_CASE");
-          inj.condyle_offset = Number(ix_, e, "CONDYLE_OFFSET", 0.0);
+          inj.condyle_offset = Number(ix_, e, "CONDYLE_OFFSET");
           inj.table_key =
               Choice(ix_, e, inj.kind == InjuryKind::kFnic ? "LIMIT_CURVE" : "INTERCEPTS");
           break;
@@ -173,7 +173,7 @@ void Compiler::Injuries() {
           input("OUTPUT_ACC_T1", "LIN_ACC", false);
           input("OUTPUT_ACC_HEAD", "LIN_ACC", false);
           inj.time_end = Number(ix_, e, "TIME_END", 0.0);
-          inj.length = Number(ix_, e, "LENGTH", 0.2);
+          inj.length = Number(ix_, e, "LENGTH");
           break;
         case InjuryKind::kCti:
           input("OUTPUT_ACC", "LIN_ACC", false);

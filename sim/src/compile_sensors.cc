@@ -90,7 +90,7 @@ void Compiler::Switches() {
       }
       sw.sensor = it->second;
       sw.level = Number(ix_, e, "LEVEL", 0.0);
-      sw.delay = Number(ix_, e, "TIME_DELAY", 0.0);
+      sw.delay = Number(ix_, e, "TIME_DELAY");
       sw.greater_equal = Choice(ix_, e, "LOGIC_OPERATOR") != "LE";
     } else if (n.name == "SWITCH.LOGIC") {
       sw.kind = SwitchKind::kLogic;

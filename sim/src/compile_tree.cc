@@ -356,7 +356,7 @@ void Compiler::Control() {
   for (ElementIndex e = 0; e < static_cast<ElementIndex>(ix_.elements().size()); ++e) {
     const Node& n = *ix_.at(e).node;
     if (n.name == "CONTROL_ANALYSIS.TIME") {
-      model_.time_start = Number(ix_, e, "TIME_START", 0.0);
+      model_.time_start = Number(ix_, e, "TIME_START");
       model_.time_end = Number(ix_, e, "TIME_END", 0.0);
       model_.time_step = Number(ix_, e, "TIME_STEP", 1e-5);
       const std::string method = Choice(ix_, e, "INT_MTH");

@@ -6,11 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <numbers>
 #include <set>
 
 #include "deck_test_util.h"
+#include "manikin/core/number.h"
+#include "manikin/core/schema.h"
 #include "manikin/sim/integrate.h"
 
 namespace manikin::sim {
@@ -345,6 +348,63 @@ TEST(CompileTest, PendulumPeriodThroughTheDeck) {
   const double T_exact =
       2 * std::numbers::pi * std::sqrt((0.036 + 1.2 * 0.09) / (1.2 * 9.80665 * 0.3));
   EXPECT_NEAR(T / T_exact, 1.0, 0.005);
+}
+
+// The schema's default of an attribute, as a number (the test fails where there is none).
+double SchemaDefaultOf(std::string_view element, std::string_view attr) {
+  const ElementSpec* e = FindElementSpec(element);
+  const AttributeSpec* a = e ? FindAttributeSpec(*e, attr) : nullptr;
+  const std::optional<double> d = a ? ParseNumber(a->default_value) : std::nullopt;
+  EXPECT_TRUE(d.has_value()) << element << " " << attr << " has no numeric default";
+  return d.value_or(std::nan(""));
+}
+
+// Attributes left out compile to the schema's default (the only place defaults are written):
+// a representative set of the compiler's readers, each checked against the table.
+TEST(CompileTest, OmittedAttributesTakeTheSchemaDefault) {
+  const Compiled c = CompileText(R"(<MADYMO>
+<CONTROL_ANALYSIS.TIME TIME_END="0.01" TIME_STEP="1e-5"/>
+<SYSTEM.REF_SPACE NAME="Ground">
+<SURFACE.PLANE NAME="Floor_pln" POINT_1="-1 -1 0" POINT_2="1 -1 0" POINT_3="-1 1 0"/>
+</SYSTEM.REF_SPACE>
+<SYSTEM.MODEL NAME="S">
+<ORIENTATION.SUCCESSIVE_ROT NAME="Z_ori" AXIS_1="Z"/>
+<BODY.RIGID NAME="Ball" MASS="2" INERTIA="0.01 0.01 0.01 0 0 0"/>
+<JOINT.FREE NAME="Ball_jnt"><CRDSYS_OBJECT_1.REF ORIENT="Z_ori"/><CRDSYS_OBJECT_2.MB BODY="Ball"/></JOINT.FREE>
+<SURFACE.ELLIPSOID NAME="Ball_ell" SEMI_AXIS="0.1 0.1 0.1" CHAR="Soft"><CRDSYS_OBJECT_1.MB BODY="Ball"/></SURFACE.ELLIPSOID>
+<CHARACTERISTIC.CONTACT NAME="Soft" LOAD_FUNC="k_fun"/>
+<FUNCTION.XY NAME="k_fun"><TABLE TYPE="XY_PAIR"><![CDATA[
+| XI YI |
+0 0
+1 1000
+]]></TABLE></FUNCTION.XY>
+<OUTPUT_BODY NAME="Ball_lac" SIGNAL_TYPE="LIN_ACC" FILTER="CFC1000"><CRDSYS_OBJECT_1.MB BODY="Ball"/></OUTPUT_BODY>
+<INJURY.HIC NAME="HIC_inj" OUTPUT_ACC="Ball_lac"/>
+<INJURY.VC NAME="VC_inj" OUTPUT_DISP="Ball_dst" CHEST_DEPTH="0.2"/>
+<OUTPUT_BODY_REL NAME="Ball_dst" SIGNAL_TYPE="DIST"><POINT_OBJECT_1.MB BODY="Ball"/><POINT_OBJECT_2.REF POS="0 0 0"/></OUTPUT_BODY_REL>
+</SYSTEM.MODEL>
+<CONTACT.MB_MB NAME="Ball_Floor" MASTER_SURFACE="/S/Ball_ell" SLAVE_SURFACE="/Ground/Floor_pln">
+  <CONTACT_FORCE.CHAR CONTACT_TYPE="MASTER"/>
+</CONTACT.MB_MB>
+</MADYMO>
+)");
+  ASSERT_TRUE(c.model) << Lines(c.diag);
+  const Model& m = *c.model;
+  EXPECT_EQ(m.time_start, SchemaDefaultOf("CONTROL_ANALYSIS.TIME", "TIME_START"));
+  ASSERT_FALSE(m.surfaces.empty());
+  EXPECT_EQ(m.surfaces.back().degree, SchemaDefaultOf("SURFACE.ELLIPSOID", "DEGREE"));
+  ASSERT_EQ(m.contacts.size(), 1u);
+  EXPECT_EQ(m.contacts[0].friction_coefficient, SchemaDefaultOf("CONTACT.MB_MB", "FRIC_COEF"));
+  EXPECT_EQ(m.contacts[0].damping_coefficient, SchemaDefaultOf("CONTACT.MB_MB", "DAMP_COEF"));
+  ASSERT_EQ(m.injuries.size(), 2u);
+  EXPECT_EQ(m.injuries[0].window, SchemaDefaultOf("INJURY.HIC", "TIME_WINDOW"));
+  EXPECT_EQ(m.injuries[1].scale, SchemaDefaultOf("INJURY.VC", "SCALE_FACTOR"));
+  EXPECT_EQ(m.injuries[1].deform_const, SchemaDefaultOf("INJURY.VC", "DEFORM_CONST"));
+  // ORIENTATION.SUCCESSIVE_ROT without R1: the identity (R1..R3 default to 0).
+  EXPECT_EQ(SchemaDefaultOf("ORIENTATION.SUCCESSIVE_ROT", "R1"), 0.0);
+  Kinematics kin;
+  ForwardKinematics(m, MakeInitialState(m), kin);
+  EXPECT_LT((kin.X_link_world[m.body_link[0]].R() - Eigen::Matrix3d::Identity()).norm(), 1e-15);
 }
 
 }  // namespace
