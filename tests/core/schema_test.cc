@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
+#include "manikin/core/number.h"
 #include "test_util.h"
 
 namespace manikin {
@@ -55,6 +57,25 @@ TEST(SchemaTest, TableIsConsistent) {
       }
     }
   }
+}
+
+// Numeric defaults are what the compiler reads when an attribute is left out (its
+// Number(ix, e, ATTR) takes them from here): each one a number inside the attribute's range.
+TEST(SchemaTest, NumericDefaultsAreNumbersInRange) {
+  int checked = 0;
+  for (const ElementSpec& e : Schema()) {
+    for (const AttributeSpec& a : e.attributes) {
+      if (a.default_value.empty() || (a.type != ValueType::kReal && a.type != ValueType::kInteger))
+        continue;
+      const std::optional<double> d = ParseNumber(a.default_value);
+      ASSERT_TRUE(d.has_value()) << e.name << " " << a.name << " default '" << a.default_value
+                                 << "'";
+      EXPECT_TRUE(a.range.Contains(*d))
+          << e.name << " " << a.name << " default " << *d << " outside " << a.range.Text();
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 26);  // the table has 26 today; fewer means the loop missed some
 }
 
 TEST(SchemaTest, CoversTheRequiredElements) {
