@@ -11,14 +11,17 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
 
 #include "manikin/core/check.h"
 #include "manikin/core/geometry.h"
+#include "manikin/core/number.h"
 #include "manikin/core/output_file.h"
 #include "manikin/core/rotation.h"
+#include "manikin/core/schema.h"
 #include "manikin/core/text.h"
 #include "manikin/injury/criteria.h"
 #include "manikin/injury/filter.h"
@@ -43,7 +46,32 @@ inline std::optional<std::vector<double>> Numbers(const DeckIndex& ix, ElementIn
   return r.values;
 }
 
+// The value of a numeric attribute, or `fallback` when it is absent: for attributes whose
+// schema row has no default (the compiler's meaning of "not given" is stated at the call).
 inline double Number(const DeckIndex& ix, ElementIndex e, std::string_view attr, double fallback) {
+  const auto v = Numbers(ix, e, attr, 1);
+  return v ? (*v)[0] : fallback;
+}
+
+// The schema's default of attribute `attr` of element e's kind, as a number. A schema row
+// without a numeric default is a broken invariant of the compiler (it asked for one), not
+// bad input: std::logic_error naming the element and attribute.
+inline double SchemaDefault(const DeckIndex& ix, ElementIndex e, std::string_view attr) {
+  const std::string& element = ix.at(e).node->name;
+  const ElementSpec* spec = FindElementSpec(element);
+  const AttributeSpec* a = spec ? FindAttributeSpec(*spec, attr) : nullptr;
+  const std::optional<double> d = a ? ParseNumber(a->default_value) : std::nullopt;
+  if (!d) {
+    throw std::logic_error("SchemaDefault: the schema gives " + element + " " + std::string(attr) +
+                           " no numeric default (" __FILE__ ")");
+  }
+  return *d;
+}
+
+// The value of a numeric attribute, or the schema's default when it is absent (the one
+// place defaults are written is the schema table).
+inline double Number(const DeckIndex& ix, ElementIndex e, std::string_view attr) {
+  const double fallback = SchemaDefault(ix, e, attr);  // checked even when the value is given
   const auto v = Numbers(ix, e, attr, 1);
   return v ? (*v)[0] : fallback;
 }
@@ -87,23 +115,6 @@ struct Frame {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
 };
 
-// The primitives of each joint type, in the order the motion is applied.
-inline std::vector<Primitive> Primitives(std::string_view type) {
-  if (type == "JOINT.FREE") return {Primitive::kFree};
-  if (type == "JOINT.SPHE") return {Primitive::kSpherical};
-  if (type == "JOINT.REVO") return {Primitive::kRevoluteX};
-  if (type == "JOINT.UNIV") return {Primitive::kRevoluteX, Primitive::kRevoluteY};
-  if (type == "JOINT.TRAN") return {Primitive::kPrismaticX};
-  if (type == "JOINT.CYLI") return {Primitive::kPrismaticX, Primitive::kRevoluteX};
-  if (type == "JOINT.BRAC") return {Primitive::kFixed};
-  if (type == "JOINT.FREE_ROT_DISP")
-    return {Primitive::kSpherical, Primitive::kPrismaticX, Primitive::kPrismaticY,
-            Primitive::kPrismaticZ};
-  if (type == "JOINT.UNIV_TRAN")
-    return {Primitive::kRevoluteX, Primitive::kRevoluteY, Primitive::kPrismaticX};
-  return {};
-}
-
 class Compiler {
  public:
   Compiler(const DeckIndex& ix, Diagnostics& diag) : ix_(ix), diag_(diag) {}
@@ -138,8 +149,10 @@ class Compiler {
 
   void JointPosition(ElementIndex e, JointIndex j);
 
-  // V1..V3: rates of D1..D3 (in the parent joint frame); V4..V6: angular velocity of the
-  // child joint frame relative to the parent one, in the parent joint frame.
+  // V1..V3: rates of D1..D3; V4..V6: angular velocity of the child joint frame relative to
+  // the parent one, in the parent joint frame, projected in least squares onto what the
+  // joint's rotations can carry at its initial position (a warning names the element and
+  // the residual when they cannot carry all of it, or a V1..V3 the joint has no D for).
   void JointVelocity(ElementIndex e, JointIndex j);
 
   // A function element as used by `user`: the FUNCTION.XY, scaled by every FUNC_MOD that
