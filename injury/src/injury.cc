@@ -144,6 +144,79 @@ void ResolveTableKey(Criterion& inj) {
   }
 }
 
+namespace {
+
+// The neck criteria on the upper neck load cell: Nij and Nkm by load case, FNIC against its
+// limit curve. `history` and `set` are EvaluateInjury's.
+template <typename History, typename Set>
+void EvaluateNeck(const Criterion& inj, const std::vector<InjurySignal>& in,
+                  const std::vector<double>& t, PeakValue& p, History&& history, Set&& set) {
+  const std::vector<double>& fx = in[0].channels[0];
+  const std::vector<double>& fz = in[0].channels[2];
+  const std::vector<double>& my = in[1].channels[1];
+  std::vector<double> m_oc(t.size());
+  for (size_t i = 0; i < t.size(); ++i) m_oc[i] = my[i] - inj.condyle_offset * fx[i];
+  if (inj.kind == InjuryKind::kNij) {
+    static const std::vector<std::string> kCases = {"NTE", "NTF", "NCE", "NCF"};
+    const size_t c = std::find(kCases.begin(), kCases.end(), inj.option) - kCases.begin();
+    if (c >= kCases.size())
+      throw std::invalid_argument("LOAD_CASE \"" + inj.option + "\" is not NTE, NTF, NCE or NCF");
+    std::array<std::vector<double>, 4> h;
+    const NijResult r =
+        CalcNij(t, fz, fx, my, FindNijIntercepts(inj.table_key), inj.condyle_offset, &h);
+    const CriterionResult* by_case[4] = {&r.nte, &r.ntf, &r.nce, &r.ncf};
+    set(*by_case[c], "-");
+    history(inj.option, "-", std::move(h[c]));
+  } else if (inj.kind == InjuryKind::kNkm) {
+    static const std::vector<std::string> kCases = {"NFA", "NEA", "NFP", "NEP"};
+    const size_t c = std::find(kCases.begin(), kCases.end(), inj.option) - kCases.begin();
+    if (c >= kCases.size())
+      throw std::invalid_argument("LOAD_CASE \"" + inj.option + "\" is not NFA, NEA, NFP or NEP");
+    std::array<std::vector<double>, 4> h;
+    const NkmResult r = CalcNkm(t, fx, m_oc, FindNkmIntercepts(inj.table_key), &h);
+    const CriterionResult* by_case[4] = {&r.nfa, &r.nea, &r.nfp, &r.nep};
+    set(*by_case[c], "-");
+    history(inj.option, "-", std::move(h[c]));
+  } else {
+    std::vector<double> load(t.size());
+    for (size_t i = 0; i < t.size(); ++i) {
+      load[i] = inj.option == "TENSION" ? std::max(fz[i], 0.0)
+                : inj.option == "SHEAR" ? std::abs(fx[i])
+                                        : std::max(-m_oc[i], 0.0);
+    }
+    const LimitCurve& curve = FindLimitCurve(inj.table_key);
+    const CriterionResult r = CalcTimeAtLevel(t, load, curve.points);
+    p.value = r.value;
+    p.t1 = p.t2 = r.t2;
+    p.note = "time at level against " + curve.name + " (" + curve.source + ", " + curve.unit +
+             "), maximum at a duration of " + Fmt(r.t1) + " s";
+    history(inj.option == "TENSION" ? "tension"
+            : inj.option == "SHEAR" ? "shear"
+                                    : "extension moment",
+            curve.unit, std::move(load));
+    p.unit = "-";
+  }
+}
+
+// Inputs on different grids (one sampled at the integration step, one at the output step)
+// brought to the coarsest of them.
+std::vector<InjurySignal> OnCoarsestGrid(const std::vector<InjurySignal>& given) {
+  size_t coarse = 0;
+  for (size_t k = 1; k < given.size(); ++k) {
+    if (given[k].time.size() < given[coarse].time.size()) coarse = k;
+  }
+  std::vector<InjurySignal> in = given;
+  const std::vector<double> t = given[coarse].time;
+  for (InjurySignal& s : in) {
+    if (s.time == t) continue;
+    for (std::vector<double>& c : s.channels) c = Resample(s.time, c, t);
+    s.time = t;
+  }
+  return in;
+}
+
+}  // namespace
+
 InjuryOutcome EvaluateInjury(const Criterion& inj, const std::vector<InjurySignal>& given) {
   InjuryOutcome o;
   PeakValue& p = o.peak;
@@ -153,19 +226,8 @@ InjuryOutcome EvaluateInjury(const Criterion& inj, const std::vector<InjurySigna
   if (given.empty() || given.front().time.empty()) {
     throw std::invalid_argument(inj.element + " " + inj.name + ": no samples");
   }
-  // Inputs on different grids (one sampled at the integration step, one at the output step)
-  // are brought to the coarsest of them.
-  size_t coarse = 0;
-  for (size_t k = 1; k < given.size(); ++k) {
-    if (given[k].time.size() < given[coarse].time.size()) coarse = k;
-  }
-  std::vector<InjurySignal> in = given;
-  const std::vector<double>& t = given[coarse].time;
-  for (InjurySignal& s : in) {
-    if (s.time == t) continue;
-    for (std::vector<double>& c : s.channels) c = Resample(s.time, c, t);
-    s.time = t;
-  }
+  const std::vector<InjurySignal> in = OnCoarsestGrid(given);
+  const std::vector<double>& t = in.front().time;
   o.time = t;
   auto history = [&](const std::string& component, const std::string& unit,
                      std::vector<double> values) {
@@ -223,53 +285,7 @@ InjuryOutcome EvaluateInjury(const Criterion& inj, const std::vector<InjurySigna
       case InjuryKind::kNij:
       case InjuryKind::kNkm:
       case InjuryKind::kFnic: {
-        const std::vector<double>& fx = in[0].channels[0];
-        const std::vector<double>& fz = in[0].channels[2];
-        const std::vector<double>& my = in[1].channels[1];
-        std::vector<double> m_oc(t.size());
-        for (size_t i = 0; i < t.size(); ++i) m_oc[i] = my[i] - inj.condyle_offset * fx[i];
-        if (inj.kind == InjuryKind::kNij) {
-          static const std::vector<std::string> kCases = {"NTE", "NTF", "NCE", "NCF"};
-          const size_t c = std::find(kCases.begin(), kCases.end(), inj.option) - kCases.begin();
-          if (c >= kCases.size())
-            throw std::invalid_argument("LOAD_CASE \"" + inj.option +
-                                        "\" is not NTE, NTF, NCE or NCF");
-          std::array<std::vector<double>, 4> h;
-          const NijResult r =
-              CalcNij(t, fz, fx, my, FindNijIntercepts(inj.table_key), inj.condyle_offset, &h);
-          const CriterionResult* by_case[4] = {&r.nte, &r.ntf, &r.nce, &r.ncf};
-          set(*by_case[c], "-");
-          history(inj.option, "-", std::move(h[c]));
-        } else if (inj.kind == InjuryKind::kNkm) {
-          static const std::vector<std::string> kCases = {"NFA", "NEA", "NFP", "NEP"};
-          const size_t c = std::find(kCases.begin(), kCases.end(), inj.option) - kCases.begin();
-          if (c >= kCases.size())
-            throw std::invalid_argument("LOAD_CASE \"" + inj.option +
-                                        "\" is not NFA, NEA, NFP or NEP");
-          std::array<std::vector<double>, 4> h;
-          const NkmResult r = CalcNkm(t, fx, m_oc, FindNkmIntercepts(inj.table_key), &h);
-          const CriterionResult* by_case[4] = {&r.nfa, &r.nea, &r.nfp, &r.nep};
-          set(*by_case[c], "-");
-          history(inj.option, "-", std::move(h[c]));
-        } else {
-          std::vector<double> load(t.size());
-          for (size_t i = 0; i < t.size(); ++i) {
-            load[i] = inj.option == "TENSION" ? std::max(fz[i], 0.0)
-                      : inj.option == "SHEAR" ? std::abs(fx[i])
-                                              : std::max(-m_oc[i], 0.0);
-          }
-          const LimitCurve& curve = FindLimitCurve(inj.table_key);
-          const CriterionResult r = CalcTimeAtLevel(t, load, curve.points);
-          p.value = r.value;
-          p.t1 = p.t2 = r.t2;
-          p.note = "time at level against " + curve.name + " (" + curve.source + ", " + curve.unit +
-                   "), maximum at a duration of " + Fmt(r.t1) + " s";
-          history(inj.option == "TENSION" ? "tension"
-                  : inj.option == "SHEAR" ? "shear"
-                                          : "extension moment",
-                  curve.unit, std::move(load));
-          p.unit = "-";
-        }
+        EvaluateNeck(inj, in, t, p, history, set);
         break;
       }
       case InjuryKind::kFfc: {

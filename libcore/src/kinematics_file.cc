@@ -17,6 +17,8 @@
 
 #include <hdf5.h>
 
+#include "hdf5_handle.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -38,87 +40,7 @@ constexpr int kFormatVersion = 1;
 constexpr hsize_t kChunkFrames = 64;
 constexpr hsize_t kMaxChunkBytes = hsize_t{256} * 1024;
 
-// ---------------------------------------------------------------- HDF5 handles and errors
-
-// An HDF5 identifier closed by its own close function.
-class Hid {
- public:
-  Hid() = default;
-  Hid(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  ~Hid() { Reset(); }
-  Hid(const Hid&) = delete;
-  Hid& operator=(const Hid&) = delete;
-  Hid(Hid&& o) noexcept : id_(std::exchange(o.id_, H5I_INVALID_HID)), close_(o.close_) {}
-  Hid& operator=(Hid&& o) noexcept {
-    if (this != &o) {
-      Reset();
-      id_ = std::exchange(o.id_, H5I_INVALID_HID);
-      close_ = o.close_;
-    }
-    return *this;
-  }
-  void Reset() {
-    if (id_ >= 0 && close_ != nullptr) close_(id_);
-    id_ = H5I_INVALID_HID;
-  }
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
-
- private:
-  hid_t id_ = H5I_INVALID_HID;
-  herr_t (*close_)(hid_t) = nullptr;
-};
-
-Hid File(hid_t id) { return Hid(id, H5Fclose); }
-Hid Group(hid_t id) { return Hid(id, H5Gclose); }
-Hid Dataset(hid_t id) { return Hid(id, H5Dclose); }
-Hid Space(hid_t id) { return Hid(id, H5Sclose); }
-Hid Type(hid_t id) { return Hid(id, H5Tclose); }
-Hid Attr(hid_t id) { return Hid(id, H5Aclose); }
-Hid Plist(hid_t id) { return Hid(id, H5Pclose); }
-
-// File access without HDF5's file lock, for the writer and the reader alike (HDF5 refuses to
-// open a file twice with different locking): a reader, ours or h5py, can then open a file
-// that a running solver is still writing and sees the frames up to the writer's last flush.
-Hid FileAccess() {
-  Hid fapl = Plist(H5Pcreate(H5P_FILE_ACCESS));
-#if H5_VERSION_GE(1, 12, 1) || (H5_VERS_MAJOR == 1 && H5_VERS_MINOR == 10 && H5_VERS_RELEASE >= 7)
-  H5Pset_file_locking(fapl.get(), false, true);
-#endif
-  return fapl;
-}
-
-// HDF5 prints its error stack to stderr by default; we report our own messages.
-void SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
-
-herr_t FirstErrorCallback(unsigned n, const H5E_error2_t* err, void* data) {
-  if (n == 0 && err->desc != nullptr) *static_cast<std::string*>(data) = err->desc;
-  return 0;
-}
-
-// The most specific message on HDF5's error stack (then cleared), as ": message" or "".
-std::string Hdf5Detail() {
-  std::string detail;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, FirstErrorCallback, &detail);
-  H5Eclear2(H5E_DEFAULT);
-  return detail.empty() ? "" : " (HDF5: " + detail + ")";
-}
-
-// Thrown inside the writer and reader when an HDF5 call fails or the content is wrong;
-// caught at their public entry points and turned into a message.
-struct Failure {
-  std::string message;
-};
-
-[[noreturn]] void Fail(std::string message) { throw Failure{std::move(message)}; }
-
-hid_t Check(hid_t id, const std::string& what) {
-  if (id < 0) Fail(what + Hdf5Detail());
-  return id;
-}
-void Check(herr_t status, const char* what, const std::string& name) {
-  if (status < 0) Fail(std::string(what) + " " + name + Hdf5Detail());
-}
+using namespace hdf5;  // NOLINT(google-build-using-namespace): the private HDF5 helpers
 
 // ---------------------------------------------------------------- writing helpers
 
