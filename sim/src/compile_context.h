@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -255,8 +256,14 @@ class Compiler {
   // the Nyquist frequency).
   static bool FilterFits(int cfc, double dt);
 
-  template <typename AddFn>
-  void OutputChannelsOf(ElementIndex o, AddFn&& add);
+  // Receives each channel an output element makes, with the family of its file.
+  using AddChannel = std::function<void(const std::string& family, Channel c)>;
+  void OutputChannelsOf(ElementIndex o, const AddChannel& add);
+  void AddProbes(ElementIndex o, const std::string& name, Sensor sn, const std::string& family,
+                 const char* unit, bool vector, const AddChannel& add);
+  void BodyOutputChannels(ElementIndex o, const std::string& name, const AddChannel& add);
+  void ContactOutputChannels(ElementIndex o, const std::string& name, const AddChannel& add);
+  void RestraintOutputChannels(ElementIndex o, const AddChannel& add);
 
   std::string RestraintDofName(const Restraint& r, int dof) const;
 

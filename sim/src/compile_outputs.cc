@@ -68,23 +68,29 @@ void Compiler::Outputs() {
   Injuries();
 }
 
+namespace {
+
+// The criterion of each INJURY.* element.
+const std::map<std::string_view, InjuryKind> kInjuryKinds = {
+    {"INJURY.HIC", InjuryKind::kHic},
+    {"INJURY.CONTIGUOUS_3MS", InjuryKind::kContiguous3ms},
+    {"INJURY.CUMULATIVE_3MS", InjuryKind::kCumulative3ms},
+    {"INJURY.VC", InjuryKind::kVc},
+    {"INJURY.LOAD_CELL", InjuryKind::kLoadCell},
+    {"INJURY.NIJ", InjuryKind::kNij},
+    {"INJURY.NKM", InjuryKind::kNkm},
+    {"INJURY.NIC", InjuryKind::kNic},
+    {"INJURY.FNIC", InjuryKind::kFnic},
+    {"INJURY.CTI", InjuryKind::kCti},
+    {"INJURY.FFC", InjuryKind::kFfc}};
+
+}  // namespace
+
 void Compiler::Injuries() {
-  static const std::map<std::string_view, InjuryKind> kKinds = {
-      {"INJURY.HIC", InjuryKind::kHic},
-      {"INJURY.CONTIGUOUS_3MS", InjuryKind::kContiguous3ms},
-      {"INJURY.CUMULATIVE_3MS", InjuryKind::kCumulative3ms},
-      {"INJURY.VC", InjuryKind::kVc},
-      {"INJURY.LOAD_CELL", InjuryKind::kLoadCell},
-      {"INJURY.NIJ", InjuryKind::kNij},
-      {"INJURY.NKM", InjuryKind::kNkm},
-      {"INJURY.NIC", InjuryKind::kNic},
-      {"INJURY.FNIC", InjuryKind::kFnic},
-      {"INJURY.CTI", InjuryKind::kCti},
-      {"INJURY.FFC", InjuryKind::kFfc}};
   for (ElementIndex e = 0; e < static_cast<ElementIndex>(ix_.elements().size()); ++e) {
     const Node& n = *ix_.at(e).node;
-    const auto kind = kKinds.find(n.name);
-    if (kind == kKinds.end()) continue;
+    const auto kind = kInjuryKinds.find(n.name);
+    if (kind == kInjuryKinds.end()) continue;
     Injury inj;
     inj.name = std::string(Trim(n.Value("NAME")));
     inj.element = n.name;
@@ -259,65 +265,168 @@ bool Compiler::FilterFits(int cfc, double dt) {
   }
 }
 
-template <typename AddFn>
-void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
+// One probe of `sn` per component written (X Y Z R of a vector signal, else R), each a
+// channel of `family` named after the output element `o`.
+void Compiler::AddProbes(ElementIndex o, const std::string& name, Sensor sn,
+                         const std::string& family, const char* unit, bool vector,
+                         const AddChannel& add) {
+  static const char* kComp[4] = {"X", "Y", "Z", "R"};
+  for (int k = vector ? 0 : 3; k < 4; ++k) {
+    sn.component = k;
+    model_.probes.push_back(sn);
+    add(family, {ChannelSource::kProbe,
+                 static_cast<int>(model_.probes.size()) - 1,
+                 k,
+                 0,
+                 {name, vector ? kComp[k] : "", unit, "NONE"},
+                 0,
+                 false,
+                 false,
+                 ix_.Path(o)});
+  }
+}
+
+// OUTPUT_BODY: a body's (or a frame's) position, velocity or acceleration, in the axes
+// CRDSYS names.
+void Compiler::BodyOutputChannels(ElementIndex o, const std::string& name, const AddChannel& add) {
+  const Node& n = *ix_.at(o).node;
+  auto probe = [&](Sensor sn, const std::string& family, const char* unit, bool vector) {
+    AddProbes(o, name, std::move(sn), family, unit, vector, add);
+  };
+  Sensor sn;
+  sn.kind = SensorKind::kBody;
+  const auto f1 = AttachedCrdsys(o, "CRDSYS_OBJECT_1.MB", "");
+  if (!f1) return;
+  sn.frame1 = *f1;
+  sn.initial_position_W = InitialPose(sn.frame1).second;
+  const std::string axes = Choice(ix_, o, "CRDSYS");
+  sn.axes = axes == "OBJECT_1" ? 1 : axes == "OBJECT_2" ? 2 : 0;
+  if (sn.axes == 2) {
+    const auto f2 = AttachedCrdsys(o, "CRDSYS_OBJECT_2.MB", "CRDSYS_OBJECT_2.REF");
+    if (!f2) {
+      diag_.Error(ix_.Loc(o),
+                  ix_.Describe(o) + ": CRDSYS=\"OBJECT_2\" needs a CRDSYS_OBJECT_2 child");
+      return;
+    }
+    sn.frame2 = *f2;
+  }
+  static const std::map<std::string_view, std::tuple<BodySignal, const char*, const char*>>
+      kSignals = {{"LIN_POS", {BodySignal::kLinPos, "lps", "m"}},
+                  {"LIN_DISP", {BodySignal::kLinDisp, "lds", "m"}},
+                  {"LIN_VEL", {BodySignal::kLinVel, "lvl", "m/s"}},
+                  {"LIN_ACC", {BodySignal::kLinAcc, "lac", "m/s^2"}},
+                  {"ANG_POS", {BodySignal::kAngPos, "aps", "rad"}},
+                  {"ANG_VEL", {BodySignal::kAngVel, "avl", "rad/s"}},
+                  {"ANG_ACC", {BodySignal::kAngAcc, "aac", "rad/s^2"}}};
+  const auto it = kSignals.find(Choice(ix_, o, "SIGNAL_TYPE"));
+  if (it == kSignals.end()) return;
+  sn.body_signal = std::get<0>(it->second);
+  if (Choice(ix_, o, "CORRECT_AX") == "ON") {
+    if (sn.body_signal == BodySignal::kLinAcc)
+      sn.correct_fields = true;
+    else
+      diag_.Warning(ix_.Loc(o, *n.FindAttribute("CORRECT_AX")),
+                    "CORRECT_AX=\"ON\" applies to LIN_ACC only; ignored");
+  }
+  probe(sn, std::get<1>(it->second), std::get<2>(it->second), true);
+}
+
+// OUTPUT_CONTACT: the force and the penetration of each contact of CONTACT_LIST, or of
+// their sum (SUM="ON"), in reference or body axes.
+void Compiler::ContactOutputChannels(ElementIndex o, const std::string& name,
+                                     const AddChannel& add) {
+  const Node& n = *ix_.at(o).node;
+  ContactProbe axes;
+  if (Choice(ix_, o, "CRDSYS") == "BODY") {
+    const ElementIndex body = Ref(ix_, o, "BODY", kRefBody);
+    const auto it = body_index_.find(body);
+    if (it == body_index_.end()) {
+      diag_.Error(ix_.Loc(o), ix_.Describe(o) +
+                                  ": CRDSYS=\"BODY\" needs the BODY whose axes the forces are in");
+      return;
+    }
+    axes.axes_body = it->second;
+  }
+  const bool sum = Choice(ix_, o, "SUM") == "ON";
+  static const char* kParts[5] = {"X", "Y", "Z", "R", "penetration"};
+  auto columns = [&](const std::string& signal, const std::string& path) {
+    const int index = static_cast<int>(model_.contact_probes.size());
+    model_.contact_probes.push_back(axes);
+    for (int part = 0; part < 5; ++part) {
+      add("cntfrc", {ChannelSource::kContact,
+                     index,
+                     0,
+                     part,
+                     {signal, kParts[part], part == 4 ? "m" : "N", "NONE"},
+                     0,
+                     false,
+                     false,
+                     path});
+    }
+  };
+  if (sum) columns(name, ix_.Path(o));
+  const std::string list = ix_.SubstituteText(o, n.Value("CONTACT_LIST"), nullptr);
+  for (std::string_view item : SplitWhitespace(list)) {
+    const auto it = contact_index_.find(ix_.Resolve(o, item, kRefContact).element);
+    if (it == contact_index_.end()) continue;
+    if (!sum) {
+      axes.contacts = {it->second};
+      // In a body's axes the signal says so, so that it cannot be taken for the
+      // reference-axes columns of the same contact.
+      const std::string& path = model_.contacts[it->second].path;
+      if (axes.axes_body < 0) {
+        columns(LastName(path), path);
+      } else {
+        const std::string& body = model_.body_path[axes.axes_body];
+        columns(LastName(path) + "@" + LastName(body), path + "@" + body);
+      }
+    } else {
+      model_.contact_probes.back().contacts.push_back(it->second);
+    }
+  }
+}
+
+// OUTPUT_RESTRAINT: per component of the restraint, its deflection, rate, load and the
+// parts of the load.
+void Compiler::RestraintOutputChannels(ElementIndex o, const AddChannel& add) {
+  const Node& n = *ix_.at(o).node;
+  const bool extended = Choice(ix_, o, "EXTENDED") == "ON";
+  const std::string list = ix_.SubstituteText(o, n.Value("RESTRAINT_LIST"), nullptr);
+  for (std::string_view item : SplitWhitespace(list)) {
+    const auto it = restraint_index_.find(ix_.Resolve(o, item, kRefRestraint).element);
+    if (it == restraint_index_.end()) continue;
+    const Restraint& r = model_.restraints[it->second];
+    for (size_t k = 0; k < r.components.size(); ++k) {
+      const std::string dof = RestraintDofName(r, r.components[k].dof);
+      const bool rot = dof[0] == 'R' || r.kind == RestraintKind::kFlexTors;
+      static const char* kParts[6] = {"deflection", "rate",    "load",
+                                      "elastic",    "damping", "friction"};
+      for (int part = 0; part < (extended ? 6 : 3); ++part) {
+        const char* unit = part == 0   ? (rot ? "rad" : "m")
+                           : part == 1 ? (rot ? "rad/s" : "m/s")
+                                       : (rot ? "N*m" : "N");
+        add(rot ? "rtt" : "rtf", {ChannelSource::kRestraint,
+                                  it->second,
+                                  static_cast<int>(k),
+                                  part,
+                                  {LastName(r.path), dof + " " + kParts[part], unit, "NONE"},
+                                  0,
+                                  false,
+                                  false,
+                                  r.path});
+      }
+    }
+  }
+}
+
+void Compiler::OutputChannelsOf(ElementIndex o, const AddChannel& add) {
   const Node& n = *ix_.at(o).node;
   const std::string name = std::string(Trim(n.Value("NAME")));
-  static const char* kComp[4] = {"X", "Y", "Z", "R"};
   auto probe = [&](Sensor sn, const std::string& family, const char* unit, bool vector) {
-    const int index = static_cast<int>(model_.probes.size());
-    for (int k = vector ? 0 : 3; k < 4; ++k) {
-      sn.component = k;
-      model_.probes.push_back(sn);
-      add(family, {ChannelSource::kProbe,
-                   static_cast<int>(model_.probes.size()) - 1,
-                   k,
-                   0,
-                   {name, vector ? kComp[k] : "", unit, "NONE"},
-                   0,
-                   false,
-                   false,
-                   ix_.Path(o)});
-    }
-    (void)index;
+    AddProbes(o, name, std::move(sn), family, unit, vector, add);
   };
   if (n.name == "OUTPUT_BODY") {
-    Sensor sn;
-    sn.kind = SensorKind::kBody;
-    const auto f1 = AttachedCrdsys(o, "CRDSYS_OBJECT_1.MB", "");
-    if (!f1) return;
-    sn.frame1 = *f1;
-    sn.initial_position_W = InitialPose(sn.frame1).second;
-    const std::string axes = Choice(ix_, o, "CRDSYS");
-    sn.axes = axes == "OBJECT_1" ? 1 : axes == "OBJECT_2" ? 2 : 0;
-    if (sn.axes == 2) {
-      const auto f2 = AttachedCrdsys(o, "CRDSYS_OBJECT_2.MB", "CRDSYS_OBJECT_2.REF");
-      if (!f2) {
-        diag_.Error(ix_.Loc(o),
-                    ix_.Describe(o) + ": CRDSYS=\"OBJECT_2\" needs a CRDSYS_OBJECT_2 child");
-        return;
-      }
-      sn.frame2 = *f2;
-    }
-    static const std::map<std::string_view, std::tuple<BodySignal, const char*, const char*>>
-        kSignals = {{"LIN_POS", {BodySignal::kLinPos, "lps", "m"}},
-                    {"LIN_DISP", {BodySignal::kLinDisp, "lds", "m"}},
-                    {"LIN_VEL", {BodySignal::kLinVel, "lvl", "m/s"}},
-                    {"LIN_ACC", {BodySignal::kLinAcc, "lac", "m/s^2"}},
-                    {"ANG_POS", {BodySignal::kAngPos, "aps", "rad"}},
-                    {"ANG_VEL", {BodySignal::kAngVel, "avl", "rad/s"}},
-                    {"ANG_ACC", {BodySignal::kAngAcc, "aac", "rad/s^2"}}};
-    const auto it = kSignals.find(Choice(ix_, o, "SIGNAL_TYPE"));
-    if (it == kSignals.end()) return;
-    sn.body_signal = std::get<0>(it->second);
-    if (Choice(ix_, o, "CORRECT_AX") == "ON") {
-      if (sn.body_signal == BodySignal::kLinAcc)
-        sn.correct_fields = true;
-      else
-        diag_.Warning(ix_.Loc(o, *n.FindAttribute("CORRECT_AX")),
-                      "CORRECT_AX=\"ON\" applies to LIN_ACC only; ignored");
-    }
-    probe(sn, std::get<1>(it->second), std::get<2>(it->second), true);
+    BodyOutputChannels(o, name, add);
   } else if (n.name == "OUTPUT_BODY_REL") {
     Sensor sn;
     sn.kind = SensorKind::kBodyRel;
@@ -378,33 +487,7 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
       }
     }
   } else if (n.name == "OUTPUT_RESTRAINT") {
-    const bool extended = Choice(ix_, o, "EXTENDED") == "ON";
-    const std::string list = ix_.SubstituteText(o, n.Value("RESTRAINT_LIST"), nullptr);
-    for (std::string_view item : SplitWhitespace(list)) {
-      const auto it = restraint_index_.find(ix_.Resolve(o, item, kRefRestraint).element);
-      if (it == restraint_index_.end()) continue;
-      const Restraint& r = model_.restraints[it->second];
-      for (size_t k = 0; k < r.components.size(); ++k) {
-        const std::string dof = RestraintDofName(r, r.components[k].dof);
-        const bool rot = dof[0] == 'R' || r.kind == RestraintKind::kFlexTors;
-        static const char* kParts[6] = {"deflection", "rate",    "load",
-                                        "elastic",    "damping", "friction"};
-        for (int part = 0; part < (extended ? 6 : 3); ++part) {
-          const char* unit = part == 0   ? (rot ? "rad" : "m")
-                             : part == 1 ? (rot ? "rad/s" : "m/s")
-                                         : (rot ? "N*m" : "N");
-          add(rot ? "rtt" : "rtf", {ChannelSource::kRestraint,
-                                    it->second,
-                                    static_cast<int>(k),
-                                    part,
-                                    {LastName(r.path), dof + " " + kParts[part], unit, "NONE"},
-                                    0,
-                                    false,
-                                    false,
-                                    r.path});
-        }
-      }
-    }
+    RestraintOutputChannels(o, add);
   } else if (n.name == "OUTPUT_SENSOR") {
     const auto it = sensor_index_.find(Ref(ix_, o, "SENSOR", kRefSensor));
     if (it == sensor_index_.end()) return;
@@ -434,55 +517,7 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
                   ix_.Path(o)});
     }
   } else if (n.name == "OUTPUT_CONTACT") {
-    ContactProbe axes;
-    if (Choice(ix_, o, "CRDSYS") == "BODY") {
-      const ElementIndex body = Ref(ix_, o, "BODY", kRefBody);
-      const auto it = body_index_.find(body);
-      if (it == body_index_.end()) {
-        diag_.Error(
-            ix_.Loc(o),
-            ix_.Describe(o) + ": CRDSYS=\"BODY\" needs the BODY whose axes the forces are in");
-        return;
-      }
-      axes.axes_body = it->second;
-    }
-    const bool sum = Choice(ix_, o, "SUM") == "ON";
-    static const char* kParts[5] = {"X", "Y", "Z", "R", "penetration"};
-    auto columns = [&](const std::string& signal, const std::string& path) {
-      const int index = static_cast<int>(model_.contact_probes.size());
-      model_.contact_probes.push_back(axes);
-      for (int part = 0; part < 5; ++part) {
-        add("cntfrc", {ChannelSource::kContact,
-                       index,
-                       0,
-                       part,
-                       {signal, kParts[part], part == 4 ? "m" : "N", "NONE"},
-                       0,
-                       false,
-                       false,
-                       path});
-      }
-    };
-    if (sum) columns(name, ix_.Path(o));
-    const std::string list = ix_.SubstituteText(o, n.Value("CONTACT_LIST"), nullptr);
-    for (std::string_view item : SplitWhitespace(list)) {
-      const auto it = contact_index_.find(ix_.Resolve(o, item, kRefContact).element);
-      if (it == contact_index_.end()) continue;
-      if (!sum) {
-        axes.contacts = {it->second};
-        // In a body's axes the signal says so, so that it cannot be taken for the
-        // reference-axes columns of the same contact.
-        const std::string& path = model_.contacts[it->second].path;
-        if (axes.axes_body < 0) {
-          columns(LastName(path), path);
-        } else {
-          const std::string& body = model_.body_path[axes.axes_body];
-          columns(LastName(path) + "@" + LastName(body), path + "@" + body);
-        }
-      } else {
-        model_.contact_probes.back().contacts.push_back(it->second);
-      }
-    }
+    ContactOutputChannels(o, name, add);
   }
 }
 
