@@ -1,6 +1,7 @@
 #include "manikin/core/characteristic.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -32,8 +33,7 @@ double ValueOr(const std::optional<PiecewiseLinear>& f, double x, double absent)
 
 namespace {
 
-// The common case of ValidateCharacteristic in one test, inlined where it runs at every
-// evaluation.
+// The common case of ValidateCharacteristic in one test.
 inline bool PlainlyValid(const LoadCharacteristic& c) {
   return c.hysteresis_slope >= 0.0 && c.elastic_limit >= 0.0 && c.damping_coefficient >= 0.0 &&
          c.friction_load >= 0.0 && c.friction_velocity > 0.0 &&
@@ -98,12 +98,10 @@ double CalcElasticLoad(const LoadCharacteristic& c, const HysteresisState& state
 
 CharacteristicLoad Evaluate(const LoadCharacteristic& c, HysteresisState& state, double deflection,
                             double deflection_rate) {
-  if (!PlainlyValid(c)) ValidateCharacteristic(c);
-  if (!std::isfinite(deflection) || !std::isfinite(deflection_rate)) {
-    throw std::invalid_argument(
-        "Evaluate(LoadCharacteristic): deflection = " + NumberText(deflection) +
-        " and deflection_rate = " + NumberText(deflection_rate) + " must be finite");
-  }
+  // Validated once where the characteristic was made (the solver's compiler); checked
+  // here only as an invariant of Debug builds. A non-finite deflection or rate gives a
+  // non-finite load, which the caller detects (the solver stops the run and reports it).
+  assert(PlainlyValid(c) && "Evaluate(LoadCharacteristic): ValidateCharacteristic was not met");
 
   // The state takes in the new deflection first.
   state.max_deflection = std::max(state.max_deflection, deflection);

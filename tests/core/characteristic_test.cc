@@ -307,18 +307,28 @@ TEST(CharacteristicTest, StateCarriesAllHistory) {
   }
 }
 
-// Out-of-range numbers are API misuse.
-TEST(CharacteristicTest, BadDataThrows) {
-  HysteresisState state;
+// Out-of-range numbers are API misuse, found by ValidateCharacteristic (once, where the
+// characteristic is made); a non-finite deflection gives a non-finite load, not a throw.
+TEST(CharacteristicTest, BadDataIsFoundByValidation) {
   LoadCharacteristic c;
   c.hysteresis_slope = -1.0;
-  EXPECT_THROW(Evaluate(c, state, 0.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(ValidateCharacteristic(c), std::invalid_argument);
   c = {};
   c.friction_velocity = 0.0;
-  EXPECT_THROW(Evaluate(c, state, 0.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(ValidateCharacteristic(c), std::invalid_argument);
   c = {};
-  EXPECT_THROW(Evaluate(c, state, std::nan(""), 0.0), std::invalid_argument);
+  c.damping_coefficient = std::nan("");
+  EXPECT_THROW(ValidateCharacteristic(c), std::invalid_argument);
   EXPECT_NO_THROW(ValidateCharacteristic(LoadCharacteristic{}));
+  c = {};
+  c.load_function = PiecewiseLinear({-1.0, 1.0}, {-10.0, 10.0});
+  c.damping_coefficient = 2.0;
+  HysteresisState state;
+  CharacteristicLoad l;
+  EXPECT_NO_THROW(l = Evaluate(c, state, std::nan(""), 0.0));
+  EXPECT_FALSE(std::isfinite(l.total));
+  EXPECT_NO_THROW(l = Evaluate(c, state, 0.1, INFINITY));
+  EXPECT_FALSE(std::isfinite(l.total));
 }
 
 }  // namespace

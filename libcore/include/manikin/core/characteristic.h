@@ -95,9 +95,10 @@ struct CharacteristicLoad {
 
 // Evaluates the characteristic at deflection d [m | rad] and deflection rate v
 // [m/s | rad/s]: first the state takes in d (its extremes grow to include it), then the
-// parts are computed from the updated state. Bad data (negative slope, limit, damping or
-// friction load, non-positive friction velocity, non-finite values) is API misuse and
-// throws std::invalid_argument.
+// parts are computed from the updated state. The characteristic must satisfy
+// ValidateCharacteristic (checked once, where it is made; asserted in Debug builds only:
+// the evaluation runs millions of times in a step loop). A non-finite deflection or rate
+// gives non-finite loads and never throws; the caller detects them.
 CharacteristicLoad Evaluate(const LoadCharacteristic& characteristic, HysteresisState& state,
                             double deflection, double deflection_rate);
 
@@ -106,8 +107,10 @@ CharacteristicLoad Evaluate(const LoadCharacteristic& characteristic, Hysteresis
 double CalcElasticLoad(const LoadCharacteristic& characteristic, const HysteresisState& state,
                        double deflection);
 
-// Throws std::invalid_argument when the characteristic's numbers are out of range (see
-// Evaluate). The solver's compiler calls it once; Evaluate calls it every time.
+// Throws std::invalid_argument when the characteristic's numbers are out of range (negative
+// slope, limit, damping or friction load, non-positive friction velocity, non-finite
+// values). The solver's compiler calls it once per characteristic and turns the message
+// into a diagnostic with the deck's file and line; Evaluate does not check again.
 void ValidateCharacteristic(const LoadCharacteristic& characteristic);
 
 }  // namespace manikin
