@@ -18,6 +18,7 @@ add_library(manikin_sim
   src/model.cc
   src/restraints.cc
   src/run.cc
+  src/run_checks.cc
   src/scale.cc
   src/scale_report.cc
   src/scale_target.cc

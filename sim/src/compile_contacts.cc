@@ -82,6 +82,35 @@ std::vector<int> Compiler::SurfaceList(ElementIndex e, std::string_view attr, in
   return out;
 }
 
+namespace {
+
+// Two characteristics with the same data (the same tables and numbers).
+bool SameCharacteristic(const LoadCharacteristic& a, const LoadCharacteristic& b) {
+  auto same = [](const std::optional<PiecewiseLinear>& f, const std::optional<PiecewiseLinear>& g) {
+    if (!f || !g) return !f && !g;
+    const FunctionScale &p = f->scale(), &q = g->scale();
+    return f->x() == g->x() && f->y() == g->y() && p.x_scale == q.x_scale &&
+           p.y_scale == q.y_scale && p.x_offset == q.x_offset && p.y_offset == q.y_offset;
+  };
+  return same(a.load_function, b.load_function) && same(a.unload_function, b.unload_function) &&
+         a.hysteresis_model == b.hysteresis_model && a.hysteresis_slope == b.hysteresis_slope &&
+         a.elastic_limit == b.elastic_limit && a.damping_coefficient == b.damping_coefficient &&
+         same(a.damping_velocity_function, b.damping_velocity_function) &&
+         same(a.damping_amplification_function, b.damping_amplification_function) &&
+         a.friction_load == b.friction_load && a.friction_velocity == b.friction_velocity;
+}
+
+}  // namespace
+
+int Compiler::PooledCharacteristic(std::vector<int>& pooled, LoadCharacteristic ch) {
+  for (int i : pooled) {
+    if (SameCharacteristic(model_.characteristics[i], ch)) return i;
+  }
+  pooled.push_back(static_cast<int>(model_.characteristics.size()));
+  model_.characteristics.push_back(std::move(ch));
+  return pooled.back();
+}
+
 std::optional<LoadCharacteristic> Compiler::SurfaceCharacteristic(ElementIndex user, int surface) {
   const ElementIndex se = surface_element_[surface];
   const ElementIndex c = Ref(ix_, se, "CHAR", kRefCharContact | kRefCharLoad);
@@ -181,6 +210,8 @@ void Compiler::Contacts() {
         continue;
       }
     }
+    // The contact's characteristics already in Model::characteristics.
+    std::vector<int> pooled;
     int skipped = 0;
     for (int m : masters) {
       for (int sl : slaves) {
@@ -207,7 +238,8 @@ void Compiler::Contacts() {
         else if (surface_char(m) && surface_char(sl))
           ch = Series(e, *surface_char(m), *surface_char(sl));
         if (!ch) continue;
-        p.characteristic = std::move(*ch);
+        // Pooled in the model; pairs of one contact with the same table share it.
+        p.characteristic = PooledCharacteristic(pooled, std::move(*ch));
         p.hysteresis = model_.nhysteresis++;
         model_.contact_pairs.push_back(std::move(p));
       }

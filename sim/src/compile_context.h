@@ -203,6 +203,9 @@ class Compiler {
 
   // The characteristic CHAR of a surface, compiled once.
   std::optional<LoadCharacteristic> SurfaceCharacteristic(ElementIndex user, int surface);
+  // The index in Model::characteristics of `ch`: an equal one among `pooled` (the ones this
+  // contact added), or `ch` appended (and added to `pooled`).
+  int PooledCharacteristic(std::vector<int>& pooled, LoadCharacteristic ch);
 
   // Springs in series: the penetration at force F is the sum of both sides' deflections,
   // exact for piecewise-linear increasing load functions at their breakpoints.

@@ -243,7 +243,13 @@ void Compiler::AddComponent(Restraint& r, ElementIndex user, ElementIndex ch_ele
   ch->damping_coefficient += extra_damping;
   const std::string name = RestraintDofName(r, dof);
   const bool rotational = name[0] == 'R' || name == "bending" || name == "torsion";
-  r.components.push_back({dof, load, std::move(*ch), model_.nhysteresis++, rotational});
+  // Into the model's pools: the characteristic, and the component after the restraint's
+  // others (a restraint's components are added in one go, so they are contiguous).
+  if (r.ncomponents == 0) r.first_component = static_cast<int>(model_.restraint_components.size());
+  model_.restraint_components.push_back({dof, load, static_cast<int>(model_.characteristics.size()),
+                                         model_.nhysteresis++, rotational});
+  model_.characteristics.push_back(std::move(*ch));
+  ++r.ncomponents;
 }
 
 void Compiler::Restraints() {

@@ -384,8 +384,9 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
       const auto it = restraint_index_.find(ix_.Resolve(o, item, kRefRestraint).element);
       if (it == restraint_index_.end()) continue;
       const Restraint& r = model_.restraints[it->second];
-      for (size_t k = 0; k < r.components.size(); ++k) {
-        const std::string dof = RestraintDofName(r, r.components[k].dof);
+      for (int k = 0; k < r.ncomponents; ++k) {
+        const std::string dof =
+            RestraintDofName(r, model_.restraint_components[r.first_component + k].dof);
         const bool rot = dof[0] == 'R' || r.kind == RestraintKind::kFlexTors;
         static const char* kParts[6] = {"deflection", "rate",    "load",
                                         "elastic",    "damping", "friction"};

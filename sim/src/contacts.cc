@@ -79,6 +79,8 @@ void BuildCache(const Model& m, ContactCache& c) {
     c.pairs_of[m.contact_pairs[i].surface_b].push_back(static_cast<int>(i));
   }
   c.surfaces.clear();
+  // Room for every pair, so that a step never grows the candidate list (no allocation).
+  c.candidates.reserve(m.contact_pairs.size());
   c.boundary_width.assign(m.surfaces.size(), 0.0);
   for (size_t s = 0; s < m.surfaces.size(); ++s) {
     if (!c.pairs_of[s].empty()) c.surfaces.push_back(static_cast<int>(s));
@@ -174,7 +176,7 @@ void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, Ele
                                   CalcPointVelocity(kin, sa.frame.link, g.point);
     const double rate = -v_rel.dot(n);
     HysteresisState h = loads.hysteresis[cp.hysteresis];
-    const CharacteristicLoad l = Evaluate(cp.characteristic, h, pen, rate);
+    const CharacteristicLoad l = Evaluate(m.characteristics[cp.characteristic], h, pen, rate);
     loads.hysteresis[cp.hysteresis] = h;
     const double amp = ct.damping_amplification ? ct.damping_amplification->Evaluate(pen) : 1.0;
     const double damping = l.damping + ct.damping_coefficient * amp * rate;

@@ -92,154 +92,176 @@ void CalcFieldForces(const Model& m, const Kinematics& kin, double time,
   }
 }
 
-Eigen::VectorXd ForwardDynamics(const Model& m, const State& s, const Kinematics& kin,
-                                const Eigen::VectorXd& tau, const std::vector<Vector6d>& f_ext,
-                                std::vector<Vector6d>* a_link, std::vector<Vector6d>* f_joint) {
-  const int n = m.nlink();
-  // Workspace kept between calls (one per thread), so a step allocates nothing here.
-  thread_local std::vector<Matrix6d> IA;
-  thread_local std::vector<Vector6d> pA, c, a;
-  thread_local std::vector<SubspaceMatrix> U;
-  thread_local std::vector<SmallMatrix> Dinv;
-  thread_local std::vector<SmallVector> u;
-  // Spherical primitives (S = [1; 0]) take a fixed-size path: most links of a human model.
-  thread_local std::vector<Eigen::Matrix<double, 6, 3>> U3;
-  thread_local std::vector<Eigen::Matrix3d> Dinv3;
-  thread_local std::vector<Eigen::Vector3d> u3;
-  // Free primitives (S = 1): the root of every human model.
-  thread_local std::vector<Matrix6d> L6;  // Cholesky factor (lower) of the articulated inertia
-  // One-axis primitives (revolute, prismatic; a universal joint is two): a fixed-size path
-  // with a scalar D.
-  thread_local std::vector<Vector6d> U1, S1;
-  thread_local std::vector<double> D1, u1;
-  IA.resize(n), pA.resize(n), c.resize(n), a.resize(n), U.resize(n), Dinv.resize(n), u.resize(n);
-  U3.resize(n), Dinv3.resize(n), u3.resize(n), L6.resize(n), U1.resize(n), S1.resize(n),
-      D1.resize(n), u1.resize(n);
-  auto ball = [&](LinkIndex i, int k) {
-    return k == 3 && m.link_primitive[i] == Primitive::kSpherical;
-  };
-  auto free = [&](LinkIndex i, int k) { return k == 6 && m.link_primitive[i] == Primitive::kFree; };
-  // The active degrees of freedom of each link, once (locks are fixed during a call).
-  thread_local std::vector<int> nv;
-  nv.resize(n);
-  for (LinkIndex i = 0; i < n; ++i) nv[i] = ActiveNv(m, s, i);
+namespace {
 
-  // Pass 1: velocity products and the rigid-body terms of every link.
-  for (LinkIndex i = 0; i < n; ++i) {
-    const int k = nv[i];
+// A spherical primitive with its three degrees of freedom active (S = [1; 0]).
+inline bool IsBall(const Model& m, LinkIndex i, int k) {
+  return k == 3 && m.link_primitive[i] == Primitive::kSpherical;
+}
+// A free primitive with its six degrees of freedom active (S = 1).
+inline bool IsFree(const Model& m, LinkIndex i, int k) {
+  return k == 6 && m.link_primitive[i] == Primitive::kFree;
+}
+// A prescribed coordinate (MOTION.JOINT_*) that is not locked.
+inline bool IsPrescribed(const Model& m, const AbaWorkspace& ws, LinkIndex i) {
+  return ws.nv[i] > 0 && m.link_prescribed[i] >= 0;
+}
+
+// Sizes the workspace (a no-op after the first call) and records the active degrees of
+// freedom of each link (locks are fixed during a call).
+void PrepareAba(const Model& m, const State& s, AbaWorkspace& ws) {
+  const int n = m.nlink();
+  ws.IA.resize(n), ws.pA.resize(n), ws.c.resize(n), ws.a.resize(n), ws.U.resize(n);
+  ws.Dinv.resize(n), ws.u.resize(n), ws.U3.resize(n), ws.Dinv3.resize(n), ws.u3.resize(n);
+  ws.L6.resize(n), ws.U1.resize(n), ws.S1.resize(n), ws.D1.resize(n), ws.u1.resize(n);
+  ws.nv.resize(n);
+  for (LinkIndex i = 0; i < n; ++i) ws.nv[i] = ActiveNv(m, s, i);
+}
+
+// Pass 1: velocity products c_i = v_i x v_J and the rigid-body terms of every link; the
+// known accelerations of prescribed coordinates go into c (Featherstone section 7.2).
+void AbaVelocityPass(const Model& m, const State& s, const Kinematics& kin,
+                     const std::vector<Vector6d>& f_ext, AbaWorkspace& ws) {
+  for (LinkIndex i = 0; i < m.nlink(); ++i) {
+    const int k = ws.nv[i];
     Vector6d vJ = Vector6d::Zero();
-    if (ball(i, k))
+    if (IsBall(m, i, k))
       vJ.head<3>() = s.v.segment<3>(m.link_v[i]);
-    else if (free(i, k))
+    else if (IsFree(m, i, k))
       vJ = s.v.segment<6>(m.link_v[i]);
     else if (k)
       vJ = Subspace(m, i) * s.v.segment(m.link_v[i], k);
-    c[i] = CrossMotion(kin.v_link[i], vJ);
-    IA[i] = m.link_inertia[i];
-    pA[i] = CrossForce(kin.v_link[i], m.link_inertia[i] * kin.v_link[i]);
-    if (!f_ext.empty()) pA[i] -= f_ext[i];
+    ws.c[i] = CrossMotion(kin.v_link[i], vJ);
+    ws.IA[i] = m.link_inertia[i];
+    ws.pA[i] = CrossForce(kin.v_link[i], m.link_inertia[i] * kin.v_link[i]);
+    if (!f_ext.empty()) ws.pA[i] -= f_ext[i];
+    if (IsPrescribed(m, ws, i))
+      ws.c[i] += Subspace(m, i).col(0) * m.prescribed[m.link_prescribed[i]].Acceleration(s.time);
   }
-  // Prescribed coordinates move with a known acceleration: their links are rigid in the
-  // articulated-body sense, with S qdd in the bias acceleration (Featherstone §7.2).
-  auto prescribed = [&](LinkIndex i) { return nv[i] > 0 && m.link_prescribed[i] >= 0; };
-  for (LinkIndex i = 0; i < n; ++i) {
-    if (prescribed(i))
-      c[i] += Subspace(m, i).col(0) * m.prescribed[m.link_prescribed[i]].Acceleration(s.time);
-  }
-  // Pass 2: articulated inertias from the leaves to the roots.
-  for (LinkIndex i = n - 1; i >= 0; --i) {
-    const int k = prescribed(i) ? 0 : nv[i];
-    // p^a = p^A + I^a c + U D^-1 u with I^a = I^A - U D^-1 U^T (Featherstone Table 7.1).
+}
+
+// Pass 2: articulated inertias and bias forces from the leaves to the roots,
+// p^a = p^A + I^a c + U D^-1 u with I^a = I^A - U D^-1 U^T (Featherstone Table 7.1).
+// Prescribed links are rigid in the articulated-body sense (k = 0).
+void AbaInertiaPass(const Model& m, const Kinematics& kin, const Eigen::VectorXd& tau,
+                    AbaWorkspace& ws) {
+  for (LinkIndex i = m.nlink() - 1; i >= 0; --i) {
+    const int k = IsPrescribed(m, ws, i) ? 0 : ws.nv[i];
     const LinkIndex p = m.link_parent[i];
-    if (ball(i, k)) {
-      // With S = [1; 0], I^a = I^A - U D^-1 U^T has only its linear block
-      // M = C - B^T A^-1 B (I^A = [A B; B^T C]), and I^a c = [0; M c_lin].
-      U3[i] = IA[i].leftCols<3>();
-      Dinv3[i] = U3[i].topRows<3>().inverse();
-      u3[i] = tau.segment<3>(m.link_v[i]) - pA[i].head<3>();
+    const Matrix6d& IA = ws.IA[i];
+    const Vector6d& pA = ws.pA[i];
+    if (IsBall(m, i, k)) {
+      // With S = [1; 0], I^a has only its linear block M = C - B^T A^-1 B
+      // (I^A = [A B; B^T C]), and I^a c = [0; M c_lin].
+      ws.U3[i] = IA.leftCols<3>();
+      ws.Dinv3[i] = ws.U3[i].topRows<3>().inverse();
+      ws.u3[i] = tau.segment<3>(m.link_v[i]) - pA.head<3>();
       if (p == kWorld) continue;
-      const Eigen::Matrix3d B = IA[i].topRightCorner<3, 3>();
-      const Eigen::Matrix3d M = IA[i].bottomRightCorner<3, 3>() - B.transpose() * (Dinv3[i] * B);
-      Vector6d pa = pA[i] + U3[i] * (Dinv3[i] * u3[i]);
-      pa.tail<3>() += M * c[i].tail<3>();
-      IA[p] += kin.X_link_parent[i].LinearInertiaToParent(M);
-      pA[p] += kin.X_link_parent[i].InverseForce(pa);
+      const Eigen::Matrix3d B = IA.topRightCorner<3, 3>();
+      const Eigen::Matrix3d M = IA.bottomRightCorner<3, 3>() - B.transpose() * (ws.Dinv3[i] * B);
+      Vector6d pa = pA + ws.U3[i] * (ws.Dinv3[i] * ws.u3[i]);
+      pa.tail<3>() += M * ws.c[i].tail<3>();
+      ws.IA[p] += kin.X_link_parent[i].LinearInertiaToParent(M);
+      ws.pA[p] += kin.X_link_parent[i].InverseForce(pa);
       continue;
     }
-    if (free(i, k)) {
+    if (IsFree(m, i, k)) {
       // With S = 1, I^a = 0 and p^a = tau: the parent (if any) only sees the joint's load.
-      // The articulated inertia is symmetric positive definite: factored once by a
-      // fixed-size Cholesky, solved with one vector in pass 3 (no 6x6 inverse).
-      // (The factor is kept as a plain matrix: a vector of Eigen::LLT objects copies their
-      // uninitialised status when it grows, which the sanitiser rightly reports.)
-      L6[i] = Eigen::LLT<Matrix6d>(IA[i]).matrixL();
-      if (p != kWorld) pA[p] += kin.X_link_parent[i].InverseForce(tau.segment<6>(m.link_v[i]));
+      // I^A is symmetric positive definite: factored once by a fixed-size Cholesky, solved
+      // with one vector in pass 3. (The factor is kept as a plain matrix: a vector of
+      // Eigen::LLT objects copies their uninitialised status when it grows.)
+      ws.L6[i] = Eigen::LLT<Matrix6d>(IA).matrixL();
+      if (p != kWorld) ws.pA[p] += kin.X_link_parent[i].InverseForce(tau.segment<6>(m.link_v[i]));
       continue;
     }
-    Matrix6d Ia = IA[i];
-    Vector6d pa = pA[i];
+    Matrix6d Ia = IA;
+    Vector6d pa = pA;
     if (k == 1) {
-      S1[i] = Subspace(m, i).col(0);
-      U1[i] = IA[i] * S1[i];
-      D1[i] = S1[i].dot(U1[i]);
-      u1[i] = tau[m.link_v[i]] - S1[i].dot(pA[i]);
-      Ia.noalias() -= (U1[i] / D1[i]) * U1[i].transpose();
-      pa += U1[i] * (u1[i] / D1[i]);
+      ws.S1[i] = Subspace(m, i).col(0);
+      ws.U1[i] = IA * ws.S1[i];
+      ws.D1[i] = ws.S1[i].dot(ws.U1[i]);
+      ws.u1[i] = tau[m.link_v[i]] - ws.S1[i].dot(pA);
+      Ia.noalias() -= (ws.U1[i] / ws.D1[i]) * ws.U1[i].transpose();
+      pa += ws.U1[i] * (ws.u1[i] / ws.D1[i]);
     } else if (k) {
       const SubspaceMatrix S = Subspace(m, i);
-      U[i] = IA[i] * S;
-      const SmallMatrix D = S.transpose() * U[i];
-      Dinv[i] = D.inverse();
-      u[i] = tau.segment(m.link_v[i], k) - S.transpose() * pA[i];
-      Ia -= U[i] * Dinv[i] * U[i].transpose();
-      pa += U[i] * (Dinv[i] * u[i]);
+      ws.U[i] = IA * S;
+      const SmallMatrix D = S.transpose() * ws.U[i];
+      ws.Dinv[i] = D.inverse();
+      ws.u[i] = tau.segment(m.link_v[i], k) - S.transpose() * pA;
+      Ia -= ws.U[i] * ws.Dinv[i] * ws.U[i].transpose();
+      pa += ws.U[i] * (ws.Dinv[i] * ws.u[i]);
     }
-    pa += Ia * c[i];
+    pa += Ia * ws.c[i];
     if (p != kWorld) {
-      IA[p] += kin.X_link_parent[i].InertiaToParent(Ia);
-      pA[p] += kin.X_link_parent[i].InverseForce(pa);
+      ws.IA[p] += kin.X_link_parent[i].InertiaToParent(Ia);
+      ws.pA[p] += kin.X_link_parent[i].InverseForce(pa);
     }
   }
-  // Pass 3: accelerations from the roots outward.
-  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(m.nv);
-  for (LinkIndex i = 0; i < n; ++i) {
+}
+
+// Pass 3: joint and link accelerations from the roots outward.
+void AbaAccelerationPass(const Model& m, const State& s, const Kinematics& kin,
+                         const Eigen::VectorXd& tau, AbaWorkspace& ws, Eigen::VectorXd& qdd) {
+  qdd.setZero(m.nv);
+  for (LinkIndex i = 0; i < m.nlink(); ++i) {
     const LinkIndex p = m.link_parent[i];
-    Vector6d ai = (p == kWorld ? Vector6d::Zero() : kin.X_link_parent[i].Motion(a[p])) + c[i];
-    const int k = nv[i];
-    if (prescribed(i)) {
+    Vector6d ai = (p == kWorld ? Vector6d::Zero() : kin.X_link_parent[i].Motion(ws.a[p])) + ws.c[i];
+    const int k = ws.nv[i];
+    if (IsPrescribed(m, ws, i)) {
       qdd[m.link_v[i]] = m.prescribed[m.link_prescribed[i]].Acceleration(s.time);
-    } else if (ball(i, k)) {
-      const Eigen::Vector3d x = Dinv3[i] * (u3[i] - U3[i].transpose() * ai);
+    } else if (IsBall(m, i, k)) {
+      const Eigen::Vector3d x = ws.Dinv3[i] * (ws.u3[i] - ws.U3[i].transpose() * ai);
       qdd.segment<3>(m.link_v[i]) = x;
       ai.head<3>() += x;
-    } else if (free(i, k)) {
-      Vector6d x = tau.segment<6>(m.link_v[i]) - pA[i] - IA[i] * ai;
-      L6[i].triangularView<Eigen::Lower>().solveInPlace(x);
-      L6[i].transpose().triangularView<Eigen::Upper>().solveInPlace(x);
+    } else if (IsFree(m, i, k)) {
+      Vector6d x = tau.segment<6>(m.link_v[i]) - ws.pA[i] - ws.IA[i] * ai;
+      ws.L6[i].triangularView<Eigen::Lower>().solveInPlace(x);
+      ws.L6[i].transpose().triangularView<Eigen::Upper>().solveInPlace(x);
       qdd.segment<6>(m.link_v[i]) = x;
       ai += x;
     } else if (k == 1) {
-      const double x = (u1[i] - U1[i].dot(ai)) / D1[i];
+      const double x = (ws.u1[i] - ws.U1[i].dot(ai)) / ws.D1[i];
       qdd[m.link_v[i]] = x;
-      ai += S1[i] * x;
+      ai += ws.S1[i] * x;
     } else if (k) {
-      const SmallVector x = Dinv[i] * (u[i] - U[i].transpose() * ai);
+      const SmallVector x = ws.Dinv[i] * (ws.u[i] - ws.U[i].transpose() * ai);
       qdd.segment(m.link_v[i], k) = x;
       ai += Subspace(m, i) * x;
     }
-    a[i] = ai;
+    ws.a[i] = ai;
   }
+}
+
+}  // namespace
+
+void ForwardDynamics(const Model& m, const State& s, const Kinematics& kin,
+                     const Eigen::VectorXd& tau, const std::vector<Vector6d>& f_ext,
+                     AbaWorkspace& ws, Eigen::VectorXd& qdd, std::vector<Vector6d>* a_link,
+                     std::vector<Vector6d>* f_joint) {
+  PrepareAba(m, s, ws);
+  AbaVelocityPass(m, s, kin, f_ext, ws);
+  AbaInertiaPass(m, kin, tau, ws);
+  AbaAccelerationPass(m, s, kin, tau, ws, qdd);
   if (f_joint) {
-    f_joint->resize(n);
-    for (LinkIndex i = 0; i < n; ++i) (*f_joint)[i] = IA[i] * a[i] + pA[i];
+    f_joint->resize(m.nlink());
+    for (LinkIndex i = 0; i < m.nlink(); ++i) (*f_joint)[i] = ws.IA[i] * ws.a[i] + ws.pA[i];
   }
-  if (a_link) *a_link = a;
+  if (a_link) *a_link = ws.a;
+}
+
+Eigen::VectorXd ForwardDynamics(const Model& m, const State& s, const Kinematics& kin,
+                                const Eigen::VectorXd& tau, const std::vector<Vector6d>& f_ext,
+                                std::vector<Vector6d>* a_link, std::vector<Vector6d>* f_joint) {
+  AbaWorkspace ws;
+  Eigen::VectorXd qdd;
+  ForwardDynamics(m, s, kin, tau, f_ext, ws, qdd, a_link, f_joint);
   return qdd;
 }
 
 void GeneralisedForces(const Model& m, const State& s, const Kinematics& kin,
-                       const std::vector<Vector6d>& f_ext, Eigen::VectorXd& tau) {
-  thread_local std::vector<Vector6d> f;  // reused: called every step for the energy balance
+                       const std::vector<Vector6d>& f_ext, Eigen::VectorXd& tau,
+                       std::vector<Vector6d>& f) {
   f = f_ext;
   tau.setZero(m.nv);
   for (LinkIndex i = m.nlink() - 1; i >= 0; --i) {
@@ -253,7 +275,8 @@ void GeneralisedForces(const Model& m, const State& s, const Kinematics& kin,
 Eigen::VectorXd GeneralisedForces(const Model& m, const State& s, const Kinematics& kin,
                                   const std::vector<Vector6d>& f_ext) {
   Eigen::VectorXd tau;
-  GeneralisedForces(m, s, kin, f_ext, tau);
+  std::vector<Vector6d> subtree;
+  GeneralisedForces(m, s, kin, f_ext, tau, subtree);
   return tau;
 }
 

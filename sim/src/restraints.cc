@@ -78,151 +78,189 @@ Relative CalcRelative(const Kinematics& kin, const Restraint& r) {
 
 }  // namespace
 
+namespace {
+
+// What the coordinates of one restraint leave for its load map: the relative motion, the
+// Cardan load map, the FLEX_TORS axes, the KELVIN line and points.
+struct RestraintGeometry {
+  Relative rel;
+  Eigen::Matrix3d cardan_map;  // E^-T, guarded at kMinCardanDet (loads)
+  bool cardan_guarded = false;
+  Eigen::Vector3d bend_axis_W = Eigen::Vector3d::UnitX(), z2_W = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d kelvin_u_W = Eigen::Vector3d::Zero();
+  FrameMotion kelvin_a, kelvin_b;
+  double bend_scale = 1.0;  // [-] FLEX_TORS bending direction factor
+};
+
+// CARDAN, SIX_DOF and POINT: Cardan angles of frame 2 relative to frame 1 and their rates,
+// with D1..D3 first for SIX_DOF and POINT.
+void CalcCardanCoordinates(const Kinematics& kin, const Restraint& r, RestraintGeometry& g,
+                           std::vector<double>& x, std::vector<double>& xd) {
+  g.rel = CalcRelative(kin, r);
+  Eigen::Vector3d phi, phi_dot;
+  g.cardan_guarded = CardanAnglesAndLoadMap(g.rel.R_12, kMinCardanDet, phi, g.cardan_map);
+  // The rates use the exact map unless it is near the singularity.
+  if (g.cardan_guarded) {
+    Eigen::Matrix3d exact;
+    CardanLoadMap(phi, 1e-9, exact);
+    phi_dot = exact.transpose() * g.rel.w_12_1;
+  } else {
+    phi_dot = g.cardan_map.transpose() * g.rel.w_12_1;
+  }
+  if (r.kind == RestraintKind::kCardan) {
+    x = {phi[0], phi[1], phi[2]};
+    xd = {phi_dot[0], phi_dot[1], phi_dot[2]};
+  } else {
+    const Relative& rel = g.rel;
+    x = {rel.d_1[0], rel.d_1[1], rel.d_1[2], phi[0], phi[1], phi[2]};
+    xd = {rel.d_dot_1[0], rel.d_dot_1[1], rel.d_dot_1[2], phi_dot[0], phi_dot[1], phi_dot[2]};
+  }
+}
+
+// FLEX_TORS: bending (angle between the z axes) and torsion (the twist about z of the
+// swing-twist split of R_12), with the bending direction factor.
+void CalcFlexTorsCoordinates(const Kinematics& kin, const Restraint& r, RestraintGeometry& g,
+                             std::vector<double>& x, std::vector<double>& xd) {
+  g.rel = CalcRelative(kin, r);
+  const Relative& rel = g.rel;
+  const Eigen::Vector3d z1 = rel.m1.R_WF.col(2);
+  g.z2_W = rel.m2.R_WF.col(2);
+  const Eigen::Vector3d c = z1.cross(g.z2_W);
+  const double sin_b = c.norm();
+  const double bend = std::atan2(sin_b, z1.dot(g.z2_W));
+  g.bend_axis_W = sin_b > 1e-12 ? Eigen::Vector3d(c / sin_b) : Eigen::Vector3d(rel.m1.R_WF.col(0));
+  const Eigen::Vector3d w_rel_W = rel.m2.w_WF_W - rel.m1.w_WF_W;
+  // Bending direction: where z2 tilts to, in frame-1 axes.
+  const Eigen::Vector3d z2_1 = rel.m1.R_WF.transpose() * g.z2_W;
+  const double direction = std::atan2(z2_1.y(), z2_1.x());
+  if (r.bending_direction_scale) g.bend_scale = r.bending_direction_scale->Evaluate(direction);
+  const Eigen::Quaterniond q12(rel.R_12);
+  const double twist = 2.0 * std::atan2(q12.z(), q12.w());
+  const double torsion = std::remainder(twist, 2.0 * M_PI);
+  x = {bend, torsion};
+  xd = {g.bend_axis_W.dot(w_rel_W), g.z2_W.dot(w_rel_W)};
+}
+
+// The coordinates one restraint's components read (`x`) and their rates (`xd`).
+void CalcRestraintCoordinates(const Model& m, const State& s, const Kinematics& kin,
+                              const Restraint& r, RestraintGeometry& g, std::vector<double>& x,
+                              std::vector<double>& xd) {
+  switch (r.kind) {
+    case RestraintKind::kJoint:
+      CalcJointDofs(m, s.q, s.v, r.joint, x, &xd);
+      break;
+    case RestraintKind::kCardan:
+    case RestraintKind::kSixDof:
+    case RestraintKind::kPoint:
+      CalcCardanCoordinates(kin, r, g, x, xd);
+      break;
+    case RestraintKind::kFlexTors:
+      CalcFlexTorsCoordinates(kin, r, g, x, xd);
+      break;
+    case RestraintKind::kKelvin: {
+      g.kelvin_a = CalcFrameMotion(kin, r.frame1);
+      g.kelvin_b = CalcFrameMotion(kin, r.frame2);
+      const Eigen::Vector3d p12 = g.kelvin_b.p_WoFo_W - g.kelvin_a.p_WoFo_W;
+      const double length = p12.norm();
+      if (length > 1e-12) g.kelvin_u_W = p12 / length;
+      x = {length - r.undeformed_length};
+      xd = {g.kelvin_u_W.dot(g.kelvin_b.v_WFo_W - g.kelvin_a.v_WFo_W)};
+      break;
+    }
+  }
+}
+
+// Runs each component's characteristic: the results into loads.component, the generalised
+// loads -total on the load coordinates into Q, the dissipated power into loads.
+void CalcComponentLoads(const Model& m, const State& s, size_t ri, const RestraintGeometry& g,
+                        const std::vector<double>& x, const std::vector<double>& xd,
+                        std::vector<double>& Q, ElementLoads& loads) {
+  const Restraint& r = m.restraints[ri];
+  const double ramp = RampFactor(r, s.time);
+  Q.assign(x.size(), 0.0);
+  for (int ci = r.first_component; ci < r.first_component + r.ncomponents; ++ci) {
+    const RestraintComponent& c = m.restraint_components[ci];
+    ComponentResult& res = loads.component[ci];
+    res.deflection = x[c.dof];
+    res.rate = xd[c.dof];
+    HysteresisState h = loads.hysteresis[c.hysteresis];
+    CharacteristicLoad l =
+        Evaluate(m.characteristics[c.characteristic], h, res.deflection, res.rate);
+    loads.hysteresis[c.hysteresis] = h;
+    if (r.kind == RestraintKind::kFlexTors && c.dof == 0) {
+      l.total += (g.bend_scale - 1.0) * l.elastic;
+      l.elastic *= g.bend_scale;
+    }
+    if (!s.restraint_scale_rotational.empty()) {
+      const double k =
+          c.rotational ? s.restraint_scale_rotational[ri] : s.restraint_scale_translational[ri];
+      l.total += (k - 1.0) * l.elastic;
+      l.elastic *= k;
+    }
+    l.elastic *= ramp, l.damping *= ramp, l.friction *= ramp, l.total *= ramp;
+    res.load = l;
+    Q[c.load] -= l.total;
+    loads.dissipation_power -= (l.damping + l.friction) * xd[c.load];
+  }
+}
+
+// The generalised loads Q as equal and opposite wrenches on the two links (or generalised
+// forces on a joint's primitives): each map is the transpose of the rate map.
+void ApplyRestraintLoads(const Model& m, const State& s, const Kinematics& kin, size_t ri,
+                         const RestraintGeometry& g, const std::vector<double>& Q,
+                         ElementLoads& loads) {
+  const Restraint& r = m.restraints[ri];
+  const LinkIndex l1 = r.frame1.link, l2 = r.frame2.link;
+  auto couple = [&](const Eigen::Vector3d& tau_W) {
+    ApplyTorque(kin, l2, tau_W, loads.f_ext);
+    ApplyTorque(kin, l1, -tau_W, loads.f_ext);
+  };
+  auto cardan_couple = [&](int first) {
+    const Eigen::Vector3d Qr(Q[first], Q[first + 1], Q[first + 2]);
+    if (Qr.isZero(0.0)) return;
+    if (g.cardan_guarded) loads.gimbal_guarded.push_back(static_cast<int>(ri));
+    couple(g.rel.m1.R_WF * (g.cardan_map * Qr));
+  };
+  switch (r.kind) {
+    case RestraintKind::kJoint:
+      AddJointDofLoads(m, s.q, r.joint, Q.data(), loads.tau);
+      break;
+    case RestraintKind::kCardan:
+      cardan_couple(0);
+      break;
+    case RestraintKind::kSixDof:
+    case RestraintKind::kPoint: {
+      const Eigen::Vector3d F_W = g.rel.m1.R_WF * Eigen::Vector3d(Q[0], Q[1], Q[2]);
+      // Both forces act at the origin of frame 2, so they form no spurious couple.
+      ApplyForce(kin, l2, g.rel.m2.p_WoFo_W, F_W, loads.f_ext);
+      ApplyForce(kin, l1, g.rel.m2.p_WoFo_W, -F_W, loads.f_ext);
+      if (r.kind == RestraintKind::kSixDof) cardan_couple(3);
+      break;
+    }
+    case RestraintKind::kFlexTors:
+      couple(Q[0] * g.bend_axis_W + Q[1] * g.z2_W);
+      break;
+    case RestraintKind::kKelvin:
+      ApplyForce(kin, l2, g.kelvin_b.p_WoFo_W, Q[0] * g.kelvin_u_W, loads.f_ext);
+      ApplyForce(kin, l1, g.kelvin_a.p_WoFo_W, -Q[0] * g.kelvin_u_W, loads.f_ext);
+      break;
+  }
+}
+
+}  // namespace
+
 void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin,
                         ElementLoads& loads) {
-  loads.restraint.resize(m.restraints.size());
-  // The coordinates the components read, their rates and loads; reused across restraints.
-  std::vector<double> x, xd, Q;
-  x.reserve(6), xd.reserve(6), Q.reserve(6);
+  loads.component.resize(m.restraint_components.size());
+  // The coordinates the components read, their rates and loads: reused across restraints
+  // and evaluations (ElementLoads' workspace).
+  std::vector<double>&x = loads.restraint_x, &xd = loads.restraint_xd, &Q = loads.restraint_Q;
   for (size_t ri = 0; ri < m.restraints.size(); ++ri) {
     const Restraint& r = m.restraints[ri];
-    std::vector<ComponentResult>& out = loads.restraint[ri];
-    out.assign(r.components.size(), ComponentResult{});
-    const double ramp = RampFactor(r, s.time);
-
-    Relative rel;
-    Eigen::Vector3d phi = Eigen::Vector3d::Zero(), phi_dot = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d cardan_map;  // E^-T, guarded at kMinCardanDet (loads)
-    bool cardan_guarded = false;
-    Eigen::Vector3d bend_axis_W = Eigen::Vector3d::UnitX(), z2_W = Eigen::Vector3d::UnitZ();
-    Eigen::Vector3d kelvin_u_W = Eigen::Vector3d::Zero();
-    FrameMotion kelvin_a, kelvin_b;
-    double bend_scale = 1.0;
-    switch (r.kind) {
-      case RestraintKind::kJoint:
-        CalcJointDofs(m, s.q, s.v, r.joint, x, &xd);
-        break;
-      case RestraintKind::kCardan:
-      case RestraintKind::kSixDof:
-      case RestraintKind::kPoint:
-        rel = CalcRelative(kin, r);
-        {
-          cardan_guarded = CardanAnglesAndLoadMap(rel.R_12, kMinCardanDet, phi, cardan_map);
-          // The rates use the exact map unless it is near the singularity.
-          if (cardan_guarded) {
-            Eigen::Matrix3d exact;
-            CardanLoadMap(phi, 1e-9, exact);
-            phi_dot = exact.transpose() * rel.w_12_1;
-          } else {
-            phi_dot = cardan_map.transpose() * rel.w_12_1;
-          }
-        }
-        if (r.kind == RestraintKind::kCardan) {
-          x = {phi[0], phi[1], phi[2]};
-          xd = {phi_dot[0], phi_dot[1], phi_dot[2]};
-        } else {
-          x = {rel.d_1[0], rel.d_1[1], rel.d_1[2], phi[0], phi[1], phi[2]};
-          xd = {rel.d_dot_1[0], rel.d_dot_1[1], rel.d_dot_1[2], phi_dot[0], phi_dot[1], phi_dot[2]};
-        }
-        break;
-      case RestraintKind::kFlexTors: {
-        rel = CalcRelative(kin, r);
-        const Eigen::Vector3d z1 = rel.m1.R_WF.col(2);
-        z2_W = rel.m2.R_WF.col(2);
-        const Eigen::Vector3d c = z1.cross(z2_W);
-        const double sin_b = c.norm();
-        const double bend = std::atan2(sin_b, z1.dot(z2_W));
-        if (sin_b > 1e-12)
-          bend_axis_W = c / sin_b;
-        else
-          bend_axis_W = rel.m1.R_WF.col(0);
-        const Eigen::Vector3d w_rel_W = rel.m2.w_WF_W - rel.m1.w_WF_W;
-        // Bending direction: where z2 tilts to, in frame-1 axes.
-        const Eigen::Vector3d z2_1 = rel.m1.R_WF.transpose() * z2_W;
-        const double direction = std::atan2(z2_1.y(), z2_1.x());
-        if (r.bending_direction_scale) bend_scale = r.bending_direction_scale->Evaluate(direction);
-        // Torsion: the twist about z of the swing-twist split of R_12.
-        const Eigen::Quaterniond q12(rel.R_12);
-        const double twist = 2.0 * std::atan2(q12.z(), q12.w());
-        const double torsion = std::remainder(twist, 2.0 * M_PI);
-        x = {bend, torsion};
-        xd = {bend_axis_W.dot(w_rel_W), z2_W.dot(w_rel_W)};
-        break;
-      }
-      case RestraintKind::kKelvin: {
-        kelvin_a = CalcFrameMotion(kin, r.frame1);
-        kelvin_b = CalcFrameMotion(kin, r.frame2);
-        const Eigen::Vector3d p12 = kelvin_b.p_WoFo_W - kelvin_a.p_WoFo_W;
-        const double length = p12.norm();
-        if (length > 1e-12) kelvin_u_W = p12 / length;
-        x = {length - r.undeformed_length};
-        xd = {kelvin_u_W.dot(kelvin_b.v_WFo_W - kelvin_a.v_WFo_W)};
-        break;
-      }
-    }
-
-    // Characteristics: generalised loads Q on the load coordinates.
-    Q.assign(x.size(), 0.0);
-    for (size_t ci = 0; ci < r.components.size(); ++ci) {
-      const RestraintComponent& c = r.components[ci];
-      ComponentResult& res = out[ci];
-      res.deflection = x[c.dof];
-      res.rate = xd[c.dof];
-      HysteresisState h = loads.hysteresis[c.hysteresis];
-      CharacteristicLoad l = Evaluate(c.characteristic, h, res.deflection, res.rate);
-      loads.hysteresis[c.hysteresis] = h;
-      if (r.kind == RestraintKind::kFlexTors && c.dof == 0) {
-        l.total += (bend_scale - 1.0) * l.elastic;
-        l.elastic *= bend_scale;
-      }
-      if (!s.restraint_scale_rotational.empty()) {
-        const double k =
-            c.rotational ? s.restraint_scale_rotational[ri] : s.restraint_scale_translational[ri];
-        l.total += (k - 1.0) * l.elastic;
-        l.elastic *= k;
-      }
-      l.elastic *= ramp, l.damping *= ramp, l.friction *= ramp, l.total *= ramp;
-      res.load = l;
-      Q[c.load] -= l.total;
-      loads.dissipation_power -= (l.damping + l.friction) * xd[c.load];
-    }
-
-    // Loads to wrenches.
-    const LinkIndex l1 = r.frame1.link, l2 = r.frame2.link;
-    auto couple = [&](const Eigen::Vector3d& tau_W) {
-      ApplyTorque(kin, l2, tau_W, loads.f_ext);
-      ApplyTorque(kin, l1, -tau_W, loads.f_ext);
-    };
-    auto cardan_couple = [&](int first) {
-      const Eigen::Vector3d Qr(Q[first], Q[first + 1], Q[first + 2]);
-      if (Qr.isZero(0.0)) return;
-      if (cardan_guarded) loads.gimbal_guarded.push_back(static_cast<int>(ri));
-      couple(rel.m1.R_WF * (cardan_map * Qr));
-    };
-    switch (r.kind) {
-      case RestraintKind::kJoint:
-        AddJointDofLoads(m, s.q, r.joint, Q.data(), loads.tau);
-        break;
-      case RestraintKind::kCardan:
-        cardan_couple(0);
-        break;
-      case RestraintKind::kSixDof:
-      case RestraintKind::kPoint: {
-        const Eigen::Vector3d F_W = rel.m1.R_WF * Eigen::Vector3d(Q[0], Q[1], Q[2]);
-        // Both forces act at the origin of frame 2, so they form no spurious couple.
-        ApplyForce(kin, l2, rel.m2.p_WoFo_W, F_W, loads.f_ext);
-        ApplyForce(kin, l1, rel.m2.p_WoFo_W, -F_W, loads.f_ext);
-        if (r.kind == RestraintKind::kSixDof) cardan_couple(3);
-        break;
-      }
-      case RestraintKind::kFlexTors:
-        couple(Q[0] * bend_axis_W + Q[1] * z2_W);
-        break;
-      case RestraintKind::kKelvin:
-        ApplyForce(kin, l2, kelvin_b.p_WoFo_W, Q[0] * kelvin_u_W, loads.f_ext);
-        ApplyForce(kin, l1, kelvin_a.p_WoFo_W, -Q[0] * kelvin_u_W, loads.f_ext);
-        break;
-    }
+    RestraintGeometry g;
+    CalcRestraintCoordinates(m, s, kin, r, g, x, xd);
+    CalcComponentLoads(m, s, ri, g, x, xd, Q, loads);
+    ApplyRestraintLoads(m, s, kin, ri, g, Q, loads);
   }
 }
 

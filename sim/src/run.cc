@@ -18,8 +18,11 @@
 #include "manikin/core/time_history.h"
 #include "manikin/sim/injury.h"
 #include "manikin/sim/joint_coordinates.h"
+#include "run_checks.h"
 
 namespace manikin::sim {
+
+using namespace run_detail;
 
 namespace {
 
@@ -87,12 +90,6 @@ KinematicsGeometry Geometry(const Model& m) {
     g.groups.push_back(std::move(group));
   }
   return g;
-}
-
-std::string Fixed(double v, int digits) {
-  std::ostringstream o;
-  o << std::fixed << std::setprecision(digits) << v;
-  return o.str();
 }
 
 // The raw samples a run keeps for post-processing (RunSimulation) and the post-processing
@@ -326,227 +323,6 @@ class Recording {
   std::vector<size_t> out_step_;  // the step (index into step_time_) of each output row
 };
 
-// ---- Initial contacts and the energy check (run.h).
-
-// The integral of a piecewise-linear function from 0 to d (exact: trapezoids between the
-// breakpoints that lie in between); negative for d < 0 when f keeps its sign.
-double IntegralFromZero(const PiecewiseLinear& f, double d) {
-  if (d == 0.0) return 0.0;
-  const double lo = std::min(0.0, d), hi = std::max(0.0, d);
-  std::vector<double> x{lo, hi};
-  for (double u : f.x()) {
-    const double xi = (u + f.scale().x_offset) * f.scale().x_scale;  // u = x / X_SCALE - X_OFFSET
-    if (xi > lo && xi < hi) x.push_back(xi);
-  }
-  std::sort(x.begin(), x.end());
-  double sum = 0.0;
-  for (size_t i = 1; i < x.size(); ++i)
-    sum += 0.5 * (f.Evaluate(x[i - 1]) + f.Evaluate(x[i])) * (x[i] - x[i - 1]);
-  return d < 0.0 ? -sum : sum;
-}
-
-// U0: the elastic energy in the restraints and contacts at the start, the load functions
-// integrated from zero to each component's deflection (times the ramp and bending factors
-// the evaluation applied) and to each touching pair's penetration (none for an overlap
-// INITIAL_TYPE="CORRECT" forgives).
-double CalcStoredEnergy(const Model& m, const Data& d, const std::vector<PairDistance>& pairs) {
-  double u = 0.0;
-  for (size_t r = 0; r < m.restraints.size(); ++r) {
-    const Restraint& rs = m.restraints[r];
-    for (size_t c = 0; c < rs.components.size(); ++c) {
-      const std::optional<PiecewiseLinear>& f = rs.components[c].characteristic.load_function;
-      if (!f) continue;
-      const ComponentResult& res = d.loads.restraint[r][c];
-      const double f0 = f->Evaluate(res.deflection);
-      const double factor = f0 != 0.0 ? res.load.elastic / f0 : 1.0;
-      u += factor * IntegralFromZero(*f, res.deflection);
-    }
-  }
-  for (const PairDistance& p : pairs) {
-    const ContactPair& cp = m.contact_pairs[p.pair];
-    if (p.proximity != PairProximity::kTouching || m.contacts[cp.contact].correct_initial) continue;
-    if (cp.characteristic.load_function)
-      u += IntegralFromZero(*cp.characteristic.load_function, -p.distance);
-  }
-  return u;
-}
-
-const char* ProximityName(const Model& m, const PairDistance& p) {
-  switch (p.proximity) {
-    case PairProximity::kApart:
-      return "apart";
-    case PairProximity::kTouching:
-      return m.contacts[m.contact_pairs[p.pair].contact].correct_initial ? "corrected" : "touching";
-    case PairProximity::kBehind:
-      return "behind";
-    case PairProximity::kOutside:
-      return "outside";
-    case PairProximity::kFar:
-      return "far";
-  }
-  return "";
-}
-
-// The body a surface is fixed to: its path, or REF_SPACE.
-std::string SurfaceBody(const Model& m, int sf) {
-  const int b = m.surfaces[sf].frame.body;
-  return b < 0 ? std::string("REF_SPACE") : m.body_path[b];
-}
-
-// "'Ball_ell' (body 'Ball', deck.xml:10)"
-std::string DescribeSurface(const Model& m, int sf) {
-  const Surface& s = m.surfaces[sf];
-  const std::string body = s.frame.body < 0 ? std::string("the reference space")
-                                            : "body '" + m.body_name[s.frame.body] + "'";
-  return "'" + s.name + "' (" + body + ", " + FormatLoc(s.loc) + ")";
-}
-
-// The <run>.contact_init.csv text (docs/file-formats.md, "Initial contacts").
-std::string FormatContactInit(const Model& m, const std::vector<PairDistance>& pairs) {
-  std::ostringstream o;
-  o << "# manikin contact-init 1\n"
-    << "# " << m.run_name << ", " << pairs.size()
-    << (pairs.size() == 1 ? " contact pair" : " contact pairs")
-    << " at t = " << FormatRoundTrip(m.time_start) << " s\n"
-    << "contact,master,master_body,slave,slave_body,state,distance,thinner,thickness,fraction\n";
-  std::string row;
-  for (const PairDistance& p : pairs) {
-    const ContactPair& cp = m.contact_pairs[p.pair];
-    row.clear();
-    bool first = true;
-    // The cells as the time histories quote them (RFC 4180).
-    for (const std::string& cell :
-         {m.contacts[cp.contact].path, m.surfaces[cp.master()].path, SurfaceBody(m, cp.master()),
-          m.surfaces[cp.slave()].path, SurfaceBody(m, cp.slave()), std::string(ProximityName(m, p)),
-          FormatRoundTrip(p.distance), m.surfaces[p.thinner].path, FormatRoundTrip(p.thickness),
-          FormatRoundTrip(p.fraction)}) {
-      if (!first) row += ',';
-      first = false;
-      AppendCsvCell(row, cell);
-    }
-    o << row << "\n";
-  }
-  return o.str();
-}
-
-// The warning for a pair that starts deeper than kInitialPenetrationWarningFraction of its
-// thinner surface.
-Diagnostic InitialPenetrationWarning(const Model& m, const PairDistance& p) {
-  const ContactPair& cp = m.contact_pairs[p.pair];
-  const Contact& ct = m.contacts[cp.contact];
-  const int master = cp.master(), slave = cp.slave();
-  const Surface& plane = m.surfaces[cp.surface_b];
-  std::ostringstream o;
-  o << std::setprecision(4) << "contact '" << ct.name << "': master " << DescribeSurface(m, master)
-    << " and slave " << DescribeSurface(m, slave) << " start " << -1e3 * p.distance
-    << " mm deep in each other, " << 100.0 * p.fraction << " % of the thinner surface '"
-    << m.surfaces[p.thinner].name << "' (" << 1e3 * p.thickness << " mm; warned above "
-    << 100.0 * kInitialPenetrationWarningFraction << " %)";
-  if (p.proximity == PairProximity::kBehind) {
-    o << "; the centre of '" << m.surfaces[cp.surface_a].name << "' is behind plane '" << plane.name
-      << "', which pushes only towards its normal and will push it out the far side: is the "
-         "plane's normal reversed? "
-         "swap POINT_2 and POINT_3";
-  } else if (plane.kind == SurfaceKind::kPlane) {
-    o << "; check the initial position against plane '" << plane.name << "'";
-  } else {
-    o << "; check the initial positions, or INITIAL_TYPE=\"CORRECT\" if the overlap is meant";
-  }
-  return {Severity::kWarning, ct.loc, o.str()};
-}
-
-// The log's lines on the initial contacts: a summary (the pairs at or below contact, the
-// deepest, the nearest apart), each pair at or below contact, and a warning for each pair
-// that starts too deep (also added to `warnings`).
-std::string DescribeInitialContacts(const Model& m, const std::vector<PairDistance>& pairs,
-                                    const std::string& csv, std::vector<Diagnostic>& warnings) {
-  auto pair_text = [&](const PairDistance& p) {
-    const ContactPair& cp = m.contact_pairs[p.pair];
-    const int master = cp.master(), slave = cp.slave();
-    return m.surfaces[master].path + " - " + m.surfaces[slave].path + " (" +
-           m.contacts[cp.contact].name + ")";
-  };
-  // Outside a plane's boundary or beyond the query's reach, the distance is a lower bound.
-  auto in_reach = [](const PairDistance& p) {
-    return p.proximity != PairProximity::kOutside && p.proximity != PairProximity::kFar;
-  };
-  int at_contact = 0, deep = 0;
-  const PairDistance *deepest = nullptr, *nearest = nullptr;
-  std::ostringstream lines;
-  for (const PairDistance& p : pairs) {
-    const bool forgiven = p.proximity == PairProximity::kTouching &&
-                          m.contacts[m.contact_pairs[p.pair].contact].correct_initial;
-    if (p.proximity == PairProximity::kApart && p.distance > 0.0 &&
-        (!nearest || p.distance < nearest->distance)) {
-      nearest = &p;
-    }
-    if (!in_reach(p) || p.distance > 0.0) continue;
-    ++at_contact;
-    if (p.distance < 0.0 && (!deepest || p.fraction > deepest->fraction)) deepest = &p;
-    lines << "  " << pair_text(p) << ": " << ProximityName(m, p) << ", distance " << p.distance
-          << " m, " << Fixed(100.0 * p.fraction, 1) << " % of " << m.surfaces[p.thinner].name
-          << " (" << p.thickness << " m)\n";
-    if (!forgiven && p.fraction > kInitialPenetrationWarningFraction) {
-      ++deep;
-      warnings.push_back(InitialPenetrationWarning(m, p));
-    }
-  }
-  std::ostringstream o;
-  o << "initial contacts: " << pairs.size() << (pairs.size() == 1 ? " pair, " : " pairs, ")
-    << at_contact << " at or below contact, " << deep << " deeper than "
-    << 100.0 * kInitialPenetrationWarningFraction << " % of the thinner surface";
-  if (deepest) {
-    o << "; deepest " << -deepest->distance << " m = " << Fixed(100.0 * deepest->fraction, 1)
-      << " % of " << m.surfaces[deepest->thinner].name << ", " << pair_text(*deepest) << ", "
-      << ProximityName(m, *deepest);
-  }
-  if (nearest) o << "; nearest apart " << nearest->distance << " m, " << pair_text(*nearest);
-  o << "; every pair in " << csv << "\n" << lines.str();
-  for (const Diagnostic& w : warnings) o << FormatDiagnostic(w) << "\n";
-  return o.str();
-}
-
-// The energy check at one output time (run.h): the balance error e, the energy created c
-// and the work done W.
-struct EnergyCheck {
-  double error = 0.0;      // [J] e
-  double created = 0.0;    // [J] c
-  double work_done = 0.0;  // [J] W
-  double stored = 0.0;     // [J] U0
-  bool failed() const {
-    return std::max(std::abs(error), created) >
-           kEnergyWarningFraction * std::max(work_done, kEnergyWarningFloor);
-  }
-};
-
-EnergyCheck CalcEnergyCheck(const Energy& e0, double stored, const Energy& e, const State& s,
-                            double potential_swing) {
-  EnergyCheck c;
-  const double change = (e.kinetic + e.potential) - (e0.kinetic + e0.potential);
-  c.error = change - s.work_elements - s.work_fields - s.work_prescribed;
-  c.created = change - stored - s.work_fields - s.work_prescribed - s.work_dissipated;
-  c.work_done = e0.kinetic + stored + potential_swing + s.work_external_gross;
-  c.stored = stored;
-  return c;
-}
-
-// The warning of a failed energy check, at the element with the largest power.
-Diagnostic EnergyWarning(const Model& m, const Data& d, const EnergyCheck& c, double time,
-                         const std::string& deck) {
-  SourceLoc where{deck, 0};
-  const std::string carriers = DescribeEnergyCarriers(m, d, &where);
-  std::ostringstream o;
-  o << std::setprecision(4) << "at t = " << time << " s the energy balance is off by more than "
-    << 100.0 * kEnergyWarningFraction << " % of the work done (" << c.work_done << " J): ";
-  if (c.created >= std::abs(c.error)) {
-    o << "the restraints and contacts have given back " << c.created
-      << " J more than was stored in them (" << c.stored << " J at the start)";
-  } else {
-    o << "the balance error is " << c.error << " J";
-  }
-  return {Severity::kWarning, where, o.str() + carriers};
-}
-
 }  // namespace
 
 double CalcChannelValue(const Model& m, const State& s, const Data& d, const Channel& c) {
@@ -563,7 +339,8 @@ double CalcChannelValue(const Model& m, const State& s, const Data& d, const Cha
       return c.sub == 0 ? x[c.component] : xd[c.component];
     }
     case ChannelSource::kRestraint: {
-      const ComponentResult& r = d.loads.restraint[c.index][c.component];
+      const ComponentResult& r =
+          d.loads.component[m.restraints[c.index].first_component + c.component];
       switch (c.sub) {
         case 0:
           return r.deflection;
@@ -616,39 +393,43 @@ std::vector<JointDofs> CalcJntposJoints(const Model& m, const State& s) {
   return joints;
 }
 
-RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& out) {
-  namespace fs = std::filesystem;
-  RunSummary sum;
-  std::error_code ec;
-  fs::create_directories(opt.run_dir, ec);
-  const std::string base = m.run_name;
-  auto path = [&](const std::string& name) { return (fs::path(opt.run_dir) / name).string(); };
-  Log log(out, path(base + ".log"));
-  if (!log.ok()) {
-    sum.stop_reason = "cannot write the run log in '" + opt.run_dir + "'";
-    return sum;
-  }
-  sum.files.push_back(base + ".log");
-  const double t_end = opt.end_time.value_or(m.time_end);
-  const double dt = m.time_step;
-  const double per_second =
-      std::abs(1.0 / dt - std::round(1.0 / dt)) < 1e-9 / dt ? std::round(1.0 / dt) : 0.0;
+namespace {
 
-  // ---- Header: what runs.
-  int ncomponents = 0;
-  for (const Restraint& r : m.restraints) ncomponents += static_cast<int>(r.components.size());
+// The files a run writes as it goes (the time histories raw; the filtered columns replace
+// them when the run ends).
+struct RunFiles {
+  std::vector<TimeHistoryWriter> histories;
+  JntposWriter jntpos;
+  KinematicsWriter kinematics;
+};
+
+// The run directory's path of a file name.
+struct RunPaths {
+  std::string dir;
+  std::string operator()(const std::string& name) const {
+    return (std::filesystem::path(dir) / name).string();
+  }
+};
+
+// The log's header: what runs.
+void WriteRunHeader(const Model& m, const RunOptions& opt, double t_end, Log& log) {
   log << "manikin-sim: " << opt.deck_path << "\n"
       << "model: " << m.nbody() << " bodies, " << m.njoint() << " joints, " << m.nv
-      << " degrees of freedom, " << m.restraints.size() << " restraints (" << ncomponents
-      << " characteristics), " << m.surfaces.size() << " surfaces, " << m.contacts.size()
-      << " contacts (" << m.contact_pairs.size() << " candidate pairs), " << m.sensors.size()
-      << " sensors, " << m.switches.size() << " switches\n"
-      << "analysis: t = " << m.time_start << " .. " << t_end << " s, step " << dt << " s, "
+      << " degrees of freedom, " << m.restraints.size() << " restraints ("
+      << m.restraint_components.size() << " characteristics), " << m.surfaces.size()
+      << " surfaces, " << m.contacts.size() << " contacts (" << m.contact_pairs.size()
+      << " candidate pairs), " << m.sensors.size() << " sensors, " << m.switches.size()
+      << " switches\n"
+      << "analysis: t = " << m.time_start << " .. " << t_end << " s, step " << m.time_step << " s, "
       << (m.runge_kutta ? "RUNGE_KUTTA" : "EULER") << "\n";
   for (const std::string& r : opt.remarks) log << r << "\n";
+}
 
-  // ---- Output files.
-  std::vector<TimeHistoryWriter> histories(m.output_files.size());
+// Opens the time histories, the JNTPOS and the kinematics file; "" or the first error.
+std::string OpenRunFiles(const Model& m, const RunOptions& opt, const RunPaths& path, RunFiles& f,
+                         std::vector<std::string>& files) {
+  const std::string& base = m.run_name;
+  f.histories.resize(m.output_files.size());
   for (size_t i = 0; i < m.output_files.size(); ++i) {
     // Written raw during the run (the filter row says NONE); the filtered columns replace
     // them when the run ends (PostProcess).
@@ -657,186 +438,190 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
       cols.push_back(c.column);
       cols.back().filter = "NONE";
     }
-    const std::string err = histories[i].Open(path(m.output_files[i].file_name()), cols);
-    if (!err.empty()) {
-      sum.stop_reason = err;
-      log << "error: " << err << "\n";
-      return sum;
-    }
-    sum.files.push_back(m.output_files[i].file_name());
+    const std::string err = f.histories[i].Open(path(m.output_files[i].file_name()), cols);
+    if (!err.empty()) return err;
+    files.push_back(m.output_files[i].file_name());
   }
-  JntposWriter jntpos;
-  if (const std::string err = jntpos.Open(path(base + ".jntpos")); !err.empty()) {
-    sum.stop_reason = err;
-    log << "error: " << err << "\n";
-    return sum;
-  }
-  sum.files.push_back(base + ".jntpos");
-  KinematicsWriter kinematics;
-  if (const std::string err =
-          kinematics.Open(path(base + ".kin.h5"), opt.deck_path, base, Geometry(m));
-      !err.empty()) {
-    sum.stop_reason = err;
-    log << "error: " << err << "\n";
-    return sum;
-  }
-  sum.files.push_back(base + ".kin.h5");
+  if (std::string err = f.jntpos.Open(path(base + ".jntpos")); !err.empty()) return err;
+  files.push_back(base + ".jntpos");
+  if (std::string err = f.kinematics.Open(path(base + ".kin.h5"), opt.deck_path, base, Geometry(m));
+      !err.empty())
+    return err;
+  files.push_back(base + ".kin.h5");
+  return "";
+}
 
-  // ---- Recording.
-  std::vector<double> row;
-  std::vector<KinematicsPose> poses(m.nbody());
-  auto write_kinematics = [&](const State& s, const Data& d) {
-    for (BodyIndex b = 0; b < m.nbody(); ++b) {
-      poses[b] = Pose(m.body_X_link[b] * d.kin.X_link_world[m.body_link[b]]);
-    }
-    if (std::string err = kinematics.Append(s.time, poses); !err.empty()) return err;
+// What a run records at its output and animation times, and at every step for the
+// EXTENDED_SAMPLING channels, into the files and the Recording kept for post-processing.
+class RunRecorder {
+ public:
+  RunRecorder(const Model& m, RunFiles& files)
+      : m_(m),
+        files_(files),
+        poses_(m.nbody()),
+        dof_stamp_(3 * m.njoint(), -1),
+        dof_values_(3 * m.njoint()),
+        rec_(m) {}
+
+  // The poses into the kinematics file and the joints into the JNTPOS file.
+  std::string WriteKinematics(const State& s, const Data& d) {
+    for (BodyIndex b = 0; b < m_.nbody(); ++b)
+      poses_[b] = Pose(m_.body_X_link[b] * d.kin.X_link_world[m_.body_link[b]]);
+    if (std::string err = files_.kinematics.Append(s.time, poses_); !err.empty()) return err;
     // The JNTPOS file follows the animation grid: a settling run is imported from its last
     // frame (or the one nearest a time), which needs no finer grid than the pictures.
-    return jntpos.Append({s.time, CalcJntposJoints(m, s)});
-  };
-  // A joint's D/R values, rates or accelerations are computed once per record for all its
-  // columns (a joint with three DOFs has three columns per signal).
-  std::vector<int> dof_stamp(3 * m.njoint(), -1);
-  std::vector<std::vector<double>> dof_values(3 * m.njoint());
-  int stamp = 0;
-  auto value = [&](const State& s, const Data& d, const Channel& c) {
-    if (c.source != ChannelSource::kJointDof) return CalcChannelValue(m, s, d, c);
-    const int key = 3 * c.index + c.sub;
-    if (dof_stamp[key] != stamp) {
-      dof_stamp[key] = stamp;
-      std::vector<double> x, xd;
-      if (c.sub == 2)
-        CalcJointDofAccelerations(m, s.q, s.v, d.qdd, c.index, dof_values[key]);
-      else
-        CalcJointDofs(m, s.q, s.v, c.index, x, &xd), dof_values[key] = c.sub == 0 ? x : xd;
+    return files_.jntpos.Append({s.time, CalcJntposJoints(m_, s)});
+  }
+
+  // One row of every time-history file, and the criteria's inputs, at an output time.
+  std::string Record(const State& s, const Data& d) {
+    ++stamp_;
+    rec_.BeginOutputRow(s.time);
+    for (size_t i = 0; i < m_.output_files.size(); ++i) {
+      row_.clear();
+      for (const Channel& c : m_.output_files[i].channels) row_.push_back(Value(s, d, c));
+      rec_.KeepFileRow(i, row_);
+      if (std::string err = files_.histories[i].Append(s.time, row_); !err.empty()) return err;
     }
-    return dof_values[key][c.component];
-  };
-  // Raw samples kept for filtering and the injury criteria: every column of a file that
-  // has a filtered channel (the file is rewritten at the end), and every input channel of
-  // the criteria; at the output times, or at every step for EXTENDED_SAMPLING channels.
-  Recording rec(m);
-  auto record = [&](const State& s, const Data& d) -> std::string {
-    ++stamp;
-    rec.BeginOutputRow(s.time);
-    for (size_t i = 0; i < m.output_files.size(); ++i) {
-      row.clear();
-      for (const Channel& c : m.output_files[i].channels) row.push_back(value(s, d, c));
-      rec.KeepFileRow(i, row);
-      if (std::string err = histories[i].Append(s.time, row); !err.empty()) return err;
-    }
-    rec.KeepInjuryRow([&](const Channel& c) { return value(s, d, c); }, false);
+    rec_.KeepInjuryRow([&](const Channel& c) { return Value(s, d, c); }, false);
     return std::string();
-  };
-  auto record_step = [&](const State& s, const Data& d) {
-    if (!rec.has_extended()) return;
-    ++stamp;
-    rec.BeginStep(s.time);
-    rec.KeepExtended([&](const Channel& c) { return value(s, d, c); });
-  };
+  }
 
-  // ---- The loop.
-  State s = MakeInitialState(m);
-  Data d;
-  CalcDynamics(m, s, d);
-  sum.initial = CalcEnergy(m, d);
+  // The EXTENDED_SAMPLING channels at every step.
+  void RecordStep(const State& s, const Data& d) {
+    if (!rec_.has_extended()) return;
+    ++stamp_;
+    rec_.BeginStep(s.time);
+    rec_.KeepExtended([&](const Channel& c) { return Value(s, d, c); });
+  }
 
-  // ---- Initial contacts: every pair's distance in the CSV, the pairs at or below contact
-  // in the log, a warning for each pair that starts too deep.
+  Recording& recording() { return rec_; }
+
+ private:
+  // A channel's value; a joint's D/R values, rates or accelerations are computed once per
+  // record for all its columns (a joint with three DOFs has three columns per signal).
+  double Value(const State& s, const Data& d, const Channel& c) {
+    if (c.source != ChannelSource::kJointDof) return CalcChannelValue(m_, s, d, c);
+    const int key = 3 * c.index + c.sub;
+    if (dof_stamp_[key] != stamp_) {
+      dof_stamp_[key] = stamp_;
+      if (c.sub == 2)
+        CalcJointDofAccelerations(m_, s.q, s.v, d.qdd, c.index, dof_values_[key]);
+      else
+        CalcJointDofs(m_, s.q, s.v, c.index, x_, &xd_), dof_values_[key] = c.sub == 0 ? x_ : xd_;
+    }
+    return dof_values_[key][c.component];
+  }
+
+  const Model& m_;
+  RunFiles& files_;
+  std::vector<double> row_;
+  std::vector<KinematicsPose> poses_;
+  std::vector<int> dof_stamp_;
+  std::vector<std::vector<double>> dof_values_;
+  std::vector<double> x_, xd_;
+  int stamp_ = 0;
+  Recording rec_;
+};
+
+// Initial contacts: every pair's distance in the CSV, the pairs at or below contact in the
+// log, a warning for each pair that starts too deep; U0 into the summary.
+void ReportInitialContacts(const Model& m, const Data& d, const RunPaths& path, Log& log,
+                           RunSummary& sum) {
   sum.initial_contacts = CalcContactPairDistances(m, d.kin);
   sum.stored_initial = CalcStoredEnergy(m, d, sum.initial_contacts);
-  if (!m.contact_pairs.empty()) {
-    const std::string csv = base + ".contact_init.csv";
-    if (std::string err =
-            WriteFileAtomically(path(csv), FormatContactInit(m, sum.initial_contacts));
-        !err.empty()) {
-      log << "warning: " << err << "\n";
-    } else {
-      sum.files.push_back(csv);
-    }
-    log << DescribeInitialContacts(m, sum.initial_contacts, csv, sum.warnings);
+  if (m.contact_pairs.empty()) return;
+  const std::string csv = m.run_name + ".contact_init.csv";
+  if (std::string err = WriteFileAtomically(path(csv), FormatContactInit(m, sum.initial_contacts));
+      !err.empty()) {
+    log << "warning: " << err << "\n";
+  } else {
+    sum.files.push_back(csv);
   }
+  log << DescribeInitialContacts(m, sum.initial_contacts, csv, sum.warnings);
+}
+
+// The energy terms tracked over the output times.
+struct EnergyTracker {
+  double kinetic_max = 0.0;      // [J]
+  double potential_swing = 0.0;  // [J] max |V - V0|
+};
+
+// The energy check at an output time (run.h): warned about once; a balance off by more
+// than half of the energy scale is a blow-up, described in the returned string.
+std::string CheckEnergy(const Model& m, State& s, const Data& d, const RunOptions& opt,
+                        EnergyTracker& et, RunSummary& sum, Log& log) {
+  const Energy e = CalcEnergy(m, d);
+  et.kinetic_max = std::max(et.kinetic_max, e.kinetic);
+  et.potential_swing = std::max(et.potential_swing, std::abs(e.potential - sum.initial.potential));
+  const EnergyCheck check =
+      CalcEnergyCheck(sum.initial, sum.stored_initial, e, s, et.potential_swing);
+  if (check.failed() && s.energy_warnings++ == 0) {
+    sum.warnings.push_back(EnergyWarning(m, d, check, s.time, opt.deck_path));
+    log << FormatDiagnostic(sum.warnings.back()) << "\n";
+  }
+  const double scale = std::max({et.kinetic_max, et.potential_swing, std::abs(s.work_elements),
+                                 std::abs(s.work_fields), std::abs(s.work_prescribed), 1.0});
+  if (std::isfinite(check.error) && std::abs(check.error) <= 0.5 * scale) return "";
+  std::ostringstream o;
+  o << "energy blow-up at t = " << s.time << " s: the energy balance is off by " << check.error
+    << " J (kinetic " << e.kinetic << " J)" << DescribeEnergyCarriers(m, d)
+    << "; an element is too stiff for the time step (see the stability warnings)";
+  return o.str();
+}
+
+// What happens at the start of a step: released joints and gimbal locks into the log.
+void LogStepEvents(const Model& m, const State& s, const Data& d,
+                   const std::vector<JointIndex>& released, std::vector<bool>& gimbal_reported,
+                   RunSummary& sum, Log& log) {
+  for (JointIndex j : released) {
+    sum.released.emplace_back(s.time, j);
+    log << "t = " << s.time << " s: joint " << m.joint_path[j] << " released\n";
+  }
+  // A Cardan restraint at gimbal lock keeps a bounded torque; said once per restraint.
+  for (int r : d.loads.gimbal_guarded) {
+    if (gimbal_reported[r]) continue;
+    gimbal_reported[r] = true;
+    const Restraint& rs = m.restraints[r];
+    log << "t = " << s.time << " s: warning: restraint " << rs.path << " (" << rs.loc.file << ":"
+        << rs.loc.line
+        << ") is at gimbal lock (its second Cardan angle within 0.6 degrees of +-90); its torque "
+           "is held bounded there\n";
+  }
+}
+
+// The loop: step, record on the output and animation grids, check the energy, until the
+// end time, an interruption or a failure. Returns "" when the end was reached, else why not.
+std::string RunLoop(const Model& m, const RunOptions& opt, double t_end, State& s, Data& d,
+                    RunRecorder& recorder, RunSummary& sum, Log& log, double& last_animated) {
+  const double dt = m.time_step;
+  const double per_second =
+      std::abs(1.0 / dt - std::round(1.0 / dt)) < 1e-9 / dt ? std::round(1.0 / dt) : 0.0;
   const double out_step = m.output_step > 0 ? m.output_step : dt;
   const double ani_step = m.animation_step > 0 ? m.animation_step : out_step;
   long next_out = 0, next_ani = 0;
-  double last_animated = -INFINITY, kinetic_max = sum.initial.kinetic, potential_swing = 0.0;
+  EnergyTracker et{sum.initial.kinetic, 0.0};
   const auto wall0 = std::chrono::steady_clock::now();
-  auto wall = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  };
   double last_progress = 0.0;
-  std::string stop;
   std::vector<bool> gimbal_reported(m.restraints.size(), false);
-  std::vector<std::string> log_lines;
   while (true) {
-    for (JointIndex j : BeginStep(m, s, d)) {
-      sum.released.emplace_back(s.time, j);
-      log << "t = " << s.time << " s: joint " << m.joint_path[j] << " released\n";
-    }
-    // A Cardan restraint at gimbal lock keeps a bounded torque; said once per restraint.
-    for (int r : d.loads.gimbal_guarded) {
-      if (gimbal_reported[r]) continue;
-      gimbal_reported[r] = true;
-      const Restraint& rs = m.restraints[r];
-      log << "t = " << s.time << " s: warning: restraint " << rs.path << " (" << rs.loc.file << ":"
-          << rs.loc.line
-          << ") is at gimbal lock (its second Cardan angle within 0.6 degrees of +-90); its torque "
-             "is held "
-          << "bounded there\n";
-    }
-    record_step(s, d);
+    LogStepEvents(m, s, d, BeginStep(m, s, d), gimbal_reported, sum, log);
+    recorder.RecordStep(s, d);
     // Record on the output grid (and the animation grid), within half a step.
-    const bool at_out = s.time >= m.time_start + next_out * out_step - 0.5 * dt;
-    const bool at_ani = s.time >= m.time_start + next_ani * ani_step - 0.5 * dt;
-    if (at_out) {
+    if (s.time >= m.time_start + next_out * out_step - 0.5 * dt) {
       while (m.time_start + next_out * out_step <= s.time + 0.5 * dt) ++next_out;
-      if (std::string err = record(s, d); !err.empty()) {
-        stop = err;
-        break;
-      }
-      // Energy balance: a run whose energy grows far beyond its work has blown up.
-      const Energy e = CalcEnergy(m, d);
-      kinetic_max = std::max(kinetic_max, e.kinetic);
-      potential_swing = std::max(potential_swing, std::abs(e.potential - sum.initial.potential));
-      // The energy check (run.h): counted at every output time, warned about once.
-      const EnergyCheck check =
-          CalcEnergyCheck(sum.initial, sum.stored_initial, e, s, potential_swing);
-      const double error = check.error;
-      if (check.failed() && s.energy_warnings++ == 0) {
-        sum.warnings.push_back(EnergyWarning(m, d, check, s.time, opt.deck_path));
-        log << FormatDiagnostic(sum.warnings.back()) << "\n";
-      }
-      const double scale = std::max({kinetic_max, potential_swing, std::abs(s.work_elements),
-                                     std::abs(s.work_fields), std::abs(s.work_prescribed), 1.0});
-      if (!std::isfinite(error) || std::abs(error) > 0.5 * scale) {
-        std::ostringstream o;
-        o << "energy blow-up at t = " << s.time << " s: the energy balance is off by " << error
-          << " J (kinetic " << e.kinetic << " J)" << DescribeEnergyCarriers(m, d)
-          << "; an element is too stiff for the time step (see the stability warnings)";
-        stop = o.str();
-        break;
-      }
+      if (std::string err = recorder.Record(s, d); !err.empty()) return err;
+      if (std::string err = CheckEnergy(m, s, d, opt, et, sum, log); !err.empty()) return err;
     }
-    if (at_ani) {
+    if (s.time >= m.time_start + next_ani * ani_step - 0.5 * dt) {
       while (m.time_start + next_ani * ani_step <= s.time + 0.5 * dt) ++next_ani;
-      if (std::string err = write_kinematics(s, d); !err.empty()) {
-        stop = err;
-        break;
-      }
+      if (std::string err = recorder.WriteKinematics(s, d); !err.empty()) return err;
       last_animated = s.time;
     }
-    if (s.time >= t_end - 0.5 * dt) {
-      sum.completed = true;
-      break;
-    }
-    if (opt.interrupt && opt.interrupt->load()) {
-      stop = "interrupted at t = " + std::to_string(s.time) + " s";
-      break;
-    }
-    if (std::string err = FinishStep(m, s, d); !err.empty()) {
-      stop = err;
-      break;
-    }
+    if (s.time >= t_end - 0.5 * dt) return "";
+    if (opt.interrupt && opt.interrupt->load())
+      return "interrupted at t = " + std::to_string(s.time) + " s";
+    if (std::string err = FinishStep(m, s, d); !err.empty()) return err;
     ++sum.steps;
     // No drift from summing the step; with a step that divides a second (1e-5 s) the
     // time is steps / (1/dt), the double nearest the decimal time, so files read 0.1681,
@@ -844,42 +629,19 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
     s.time = m.time_start +
              (per_second > 0 ? static_cast<double>(sum.steps) / per_second : sum.steps * dt);
     if (opt.progress && (sum.steps & 255) == 0) {
-      const double w = wall();
+      const double w =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       if (w - last_progress >= 0.2) {
         last_progress = w;
         opt.progress(s.time, t_end, sum.steps, w);
       }
     }
   }
-  // The final posture always ends the JNTPOS and kinematics files (when it is sound).
-  if (s.q.allFinite() && s.time > last_animated + 0.5 * dt) {
-    CalcDynamics(m, s, d);
-    write_kinematics(s, d);
-  }
-  for (auto& h : histories) {
-    if (std::string err = h.Close(); !err.empty() && stop.empty()) stop = err;
-  }
-  if (std::string err = jntpos.Close(); !err.empty() && stop.empty()) stop = err;
-  if (std::string err = kinematics.Close(); !err.empty() && stop.empty()) stop = err;
+}
 
-  // ---- Filtering, injury criteria, PEAK and INJURY files.
-  const double wall_post = wall();
-  if (std::string err = rec.PostProcess(path, base, sum.files, log_lines);
-      !err.empty() && stop.empty())
-    stop = err;
-  for (const std::string& line : log_lines) log << line << "\n";
-  if (rec.has_work())
-    log << "filtering and criteria: " << Fixed(wall() - wall_post, 3) << " s wall\n";
-
-  // ---- Summary.
-  sum.wall_seconds = wall();
-  sum.end_time = s.time;
-  sum.us_per_step = sum.steps ? 1e6 * sum.wall_seconds / sum.steps : 0.0;
-  sum.stop_reason = stop;
-  if (s.q.allFinite()) {
-    CalcDynamics(m, s, d);
-    sum.final = CalcEnergy(m, d);
-  }
+// The energy figures of the summary and the log's closing lines.
+void WriteRunSummary(const Model& m, const RunOptions& opt, const State& s, RunSummary& sum,
+                     Log& log) {
   sum.work_elements = s.work_elements;
   sum.work_dissipated = s.work_dissipated;
   sum.work_fields = s.work_fields;
@@ -896,7 +658,7 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
   if (sum.completed)
     log << "completed at t = " << s.time << " s\n";
   else
-    log << "stopped: " << stop << "\n";
+    log << "stopped: " << sum.stop_reason << "\n";
   log << "steps: " << sum.steps << ", wall time " << Fixed(sum.wall_seconds, 3) << " s, "
       << Fixed(sum.us_per_step, 2) << " us per step\n"
       << "energy [J]: kinetic " << sum.initial.kinetic << " -> " << sum.final.kinetic
@@ -915,6 +677,77 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
   for (const std::string& f : sum.files) log << " " << f;
   log << "\n";
   log.Flush();
+}
+
+}  // namespace
+
+RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& out) {
+  RunSummary sum;
+  std::error_code ec;
+  std::filesystem::create_directories(opt.run_dir, ec);
+  const RunPaths path{opt.run_dir};
+  const std::string& base = m.run_name;
+  Log log(out, path(base + ".log"));
+  if (!log.ok()) {
+    sum.stop_reason = "cannot write the run log in '" + opt.run_dir + "'";
+    return sum;
+  }
+  sum.files.push_back(base + ".log");
+  const double t_end = opt.end_time.value_or(m.time_end);
+  WriteRunHeader(m, opt, t_end, log);
+  RunFiles files;
+  if (std::string err = OpenRunFiles(m, opt, path, files, sum.files); !err.empty()) {
+    sum.stop_reason = err;
+    log << "error: " << err << "\n";
+    return sum;
+  }
+
+  // The initial state, its energy and contacts; then the loop.
+  RunRecorder recorder(m, files);
+  State s = MakeInitialState(m);
+  Data d;
+  CalcDynamics(m, s, d);
+  sum.initial = CalcEnergy(m, d);
+  ReportInitialContacts(m, d, path, log, sum);
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto wall = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  };
+  double last_animated = -INFINITY;
+  std::string stop = RunLoop(m, opt, t_end, s, d, recorder, sum, log, last_animated);
+  sum.completed = stop.empty() && s.time >= t_end - 0.5 * m.time_step;
+
+  // The final posture always ends the JNTPOS and kinematics files (when it is sound).
+  if (s.q.allFinite() && s.time > last_animated + 0.5 * m.time_step) {
+    CalcDynamics(m, s, d);
+    recorder.WriteKinematics(s, d);
+  }
+  for (auto& h : files.histories) {
+    if (std::string err = h.Close(); !err.empty() && stop.empty()) stop = err;
+  }
+  if (std::string err = files.jntpos.Close(); !err.empty() && stop.empty()) stop = err;
+  if (std::string err = files.kinematics.Close(); !err.empty() && stop.empty()) stop = err;
+
+  // Filtering, injury criteria, PEAK and INJURY files.
+  const double wall_post = wall();
+  std::vector<std::string> log_lines;
+  if (std::string err = recorder.recording().PostProcess(path, base, sum.files, log_lines);
+      !err.empty() && stop.empty())
+    stop = err;
+  for (const std::string& line : log_lines) log << line << "\n";
+  if (recorder.recording().has_work())
+    log << "filtering and criteria: " << Fixed(wall() - wall_post, 3) << " s wall\n";
+
+  // The summary.
+  sum.wall_seconds = wall();
+  sum.end_time = s.time;
+  sum.us_per_step = sum.steps ? 1e6 * sum.wall_seconds / sum.steps : 0.0;
+  sum.stop_reason = stop;
+  if (s.q.allFinite()) {
+    CalcDynamics(m, s, d);
+    sum.final = CalcEnergy(m, d);
+  }
+  WriteRunSummary(m, opt, s, sum, log);
   return sum;
 }
 

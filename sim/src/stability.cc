@@ -66,7 +66,7 @@ void CheckContactStability(const Model& m, Diagnostics& diag) {
       }
       if (!(inv > 0)) continue;
       const double m_eff = 1.0 / inv;
-      const LoadCharacteristic& ch = cp.characteristic;
+      const LoadCharacteristic& ch = m.characteristics[cp.characteristic];
       const double k =
           std::max(MaxSlope(ch.load_function),
                    ch.hysteresis_model == HysteresisModel::kNone ? 0.0 : ch.hysteresis_slope);
@@ -107,7 +107,7 @@ void CheckStability(const Model& m, Diagnostics& diag) {
   // J rows of every component by unit velocities (locked coordinates stay zero).
   std::vector<std::vector<Eigen::VectorXd>> J(m.restraints.size());
   for (size_t r = 0; r < m.restraints.size(); ++r) {
-    J[r].assign(m.restraints[r].components.size(), Eigen::VectorXd::Zero(m.nv));
+    J[r].assign(m.restraints[r].ncomponents, Eigen::VectorXd::Zero(m.nv));
   }
   Eigen::VectorXd locked_mask = Eigen::VectorXd::Ones(m.nv);
   ZeroLockedVelocities(m, s.locked, locked_mask);
@@ -122,21 +122,22 @@ void CheckStability(const Model& m, Diagnostics& diag) {
     loads.hysteresis = s.hysteresis;
     CalcRestraintLoads(m, s, kin, loads);
     for (size_t r = 0; r < m.restraints.size(); ++r) {
-      for (size_t k = 0; k < m.restraints[r].components.size(); ++k)
-        J[r][k][i] = loads.restraint[r][k].rate;
+      for (int k = 0; k < m.restraints[r].ncomponents; ++k)
+        J[r][k][i] = loads.component[m.restraints[r].first_component + k].rate;
     }
   }
 
   const double dt = m.time_step;
   for (size_t r = 0; r < m.restraints.size(); ++r) {
     const Restraint& rs = m.restraints[r];
-    for (size_t k = 0; k < rs.components.size(); ++k) {
+    for (int k = 0; k < rs.ncomponents; ++k) {
       const Eigen::VectorXd& Jk = J[r][k];
       if (Jk.squaredNorm() < 1e-24) continue;  // the coordinate does not move (locked or fixed)
       const double inv_mass = Jk.dot(H_ldlt.solve(Jk));
       if (!(inv_mass > 0)) continue;
       const double m_eff = 1.0 / inv_mass;
-      const LoadCharacteristic& ch = rs.components[k].characteristic;
+      const LoadCharacteristic& ch =
+          m.characteristics[m.restraint_components[rs.first_component + k].characteristic];
       const double stiffness =
           std::max(MaxSlope(ch.load_function),
                    ch.hysteresis_model == HysteresisModel::kNone ? 0.0 : ch.hysteresis_slope);

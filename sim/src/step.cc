@@ -56,12 +56,13 @@ void CalcDynamics(const Model& m, const State& s, Data& d) {
   L.hysteresis = s.hysteresis;
   L.dissipation_power = 0.0;
   L.gimbal_guarded.clear();
+  L.gimbal_guarded.reserve(m.restraints.size());  // never grown by a step
   CalcRestraintLoads(m, s, d.kin, L);
   CalcContactLoads(m, s, d.kin, L, d.contact_cache);
   CalcFieldForces(m, d.kin, s.time, d.f_field);
   d.f_total.resize(m.nlink());
   for (LinkIndex i = 0; i < m.nlink(); ++i) d.f_total[i] = d.f_field[i] + L.f_ext[i];
-  d.qdd = ForwardDynamics(m, s, d.kin, L.tau, d.f_total, &d.a_link, &d.f_joint);
+  ForwardDynamics(m, s, d.kin, L.tau, d.f_total, d.aba, d.qdd, &d.a_link, &d.f_joint);
   CalcSensors(m, s, d);
 }
 
@@ -270,26 +271,37 @@ Energy CalcEnergy(const Model& m, const Data& d) {
 
 namespace {
 
-// Describes the first non-finite quantity after a failed step.
-std::string DescribeBlowUp(const Model& m, const State& s, const Data& d, double t) {
+// Describes a failed step: the time, the element with the largest power with its deck
+// location (DescribeEnergyCarriers), then the first non-finite restraint load or joint
+// acceleration of the evaluation `d`. `stage` is the RK4 stage (2..4) that failed, or 0.
+std::string DescribeBlowUp(const Model& m, const Data& d, double t, int stage) {
   std::ostringstream out;
   out << "the solution became non-finite at t = " << t << " s";
-  for (size_t r = 0; r < m.restraints.size(); ++r) {
-    for (const ComponentResult& c : d.loads.restraint[r]) {
-      if (!std::isfinite(c.load.total) || !std::isfinite(c.deflection)) {
-        out << ": restraint '" << m.restraints[r].name << "' (" << FormatLoc(m.restraints[r].loc)
-            << ") has load " << c.load.total << " at deflection " << c.deflection;
-        return out.str();
-      }
+  if (stage > 0) out << " (RUNGE_KUTTA stage " << stage << ")";
+  SourceLoc lead;
+  out << DescribeEnergyCarriers(m, d, &lead);
+  const bool components = d.loads.component.size() == m.restraint_components.size();
+  for (size_t r = 0; r < m.restraints.size() && components; ++r) {
+    const Restraint& rs = m.restraints[r];
+    for (int k = rs.first_component; k < rs.first_component + rs.ncomponents; ++k) {
+      const ComponentResult& c = d.loads.component[k];
+      if (std::isfinite(c.load.total) && std::isfinite(c.deflection)) continue;
+      if (rs.loc.file == lead.file && rs.loc.line == lead.line)
+        out << "; its load is ";
+      else
+        out << "; restraint '" << rs.name << "' (" << FormatLoc(rs.loc) << ") has load ";
+      out << c.load.total << " at deflection " << c.deflection;
+      return out.str();
     }
   }
-  for (LinkIndex i = 0; i < m.nlink(); ++i) {
+  for (LinkIndex i = 0; i < m.nlink() && d.qdd.size() == m.nv; ++i) {
     const int nv = PrimitiveNv(m.link_primitive[i]);
-    if (nv && !s.v.segment(m.link_v[i], nv).allFinite()) {
+    if (nv && !d.qdd.segment(m.link_v[i], nv).allFinite()) {
       const JointIndex j = m.link_joint[i];
-      out << ": joint '" << m.joint_name[j] << "' (" << FormatLoc(m.joint_loc[j])
-          << ") moving body '" << m.body_name[m.joint_child_body[j]] << "'";
-      return out.str();
+      out << "; the acceleration of joint '" << m.joint_name[j] << "' ("
+          << FormatLoc(m.joint_loc[j]) << ") moving body '" << m.body_name[m.joint_child_body[j]]
+          << "' is not finite";
+      break;
     }
   }
   return out.str();
@@ -314,8 +326,11 @@ std::string DescribeEnergyCarriers(const Model& m, const Data& d, SourceLoc* lar
   // The restraint component with the largest power |load x rate|.
   int best_r = -1;
   double best_power = 0.0, best_load = 0.0, best_flow = 0.0;
-  for (size_t r = 0; r < m.restraints.size() && r < d.loads.restraint.size(); ++r) {
-    for (const ComponentResult& c : d.loads.restraint[r]) {
+  for (size_t r = 0;
+       r < m.restraints.size() && d.loads.component.size() == m.restraint_components.size(); ++r) {
+    const Restraint& rs = m.restraints[r];
+    for (int k = rs.first_component; k < rs.first_component + rs.ncomponents; ++k) {
+      const ComponentResult& c = d.loads.component[k];
       const double power = std::abs(c.load.total * c.rate);
       if (power > best_power || !std::isfinite(power)) {
         best_r = static_cast<int>(r), best_power = power, best_load = c.load.total,
@@ -413,114 +428,167 @@ std::string Step(const Model& m, State& s, Data& d) {
   return FinishStep(m, s, d);
 }
 
-std::string FinishStep(const Model& m, State& s, Data& d) {
-  const double dt = m.time_step;
-  const double t0 = s.time;
-  const bool varying = HasVaryingField(m);
-  // Generalised loads of the energy balance; the buffers are reused from step to step.
-  thread_local Eigen::VectorXd Q_el, Q_field;
-  thread_local std::vector<Vector6d> f_varying;
-  GeneralisedForces(m, s, d.kin, d.loads.f_ext, Q_el);
-  Q_el += d.loads.tau;
+namespace {
+
+// The generalised loads of the energy balance at the step's start: the element loads, the
+// time-varying field parts and the loads that drive prescribed coordinates (what the
+// joint transmits along its axis beyond the applied generalised force).
+void CalcBalanceLoads(const Model& m, const State& s, Data& d, bool varying) {
+  IntegratorWorkspace& w = d.integrator;
+  GeneralisedForces(m, s, d.kin, d.loads.f_ext, w.Q_el, w.subtree);
+  w.Q_el += d.loads.tau;
   if (varying) {
-    CalcFieldForces(m, d.kin, s.time, f_varying, /*varying_only=*/true);
-    GeneralisedForces(m, s, d.kin, f_varying, Q_field);
+    CalcFieldForces(m, d.kin, s.time, w.f_varying, /*varying_only=*/true);
+    GeneralisedForces(m, s, d.kin, w.f_varying, w.Q_field, w.subtree);
   }
-  // The loads that drive prescribed coordinates: what the joint transmits along its axis
-  // beyond the applied generalised force, per driven coordinate.
-  thread_local std::vector<std::pair<int, double>> Q_presc;
-  Q_presc.clear();
+  w.Q_presc.clear();
+  w.Q_presc.reserve(m.prescribed.size());
   for (const PrescribedMotion& p : m.prescribed) {
     if (s.locked[m.link_joint[p.link]]) continue;
     const int iv = m.link_v[p.link];
-    Q_presc.emplace_back(iv,
-                         PrimitiveSubspace(m.link_primitive[p.link]).col(0).dot(d.f_joint[p.link]) -
-                             d.loads.tau[iv]);
+    w.Q_presc.emplace_back(
+        iv, PrimitiveSubspace(m.link_primitive[p.link]).col(0).dot(d.f_joint[p.link]) -
+                d.loads.tau[iv]);
   }
-  thread_local Eigen::VectorXd v_old;
-  v_old = s.v;
+}
+
+// INT_MTH="EULER": semi-implicit Euler, v first, then q with the new v.
+void IntegrateEuler(const Model& m, State& s, const Data& d, double t0) {
+  const double dt = m.time_step;
+  s.v += dt * d.qdd;
+  ZeroLockedVelocities(m, s.locked, s.v);
+  ApplyPrescribedVelocities(m, t0 + dt, s);
+  IntegratePositions(m, s.v, dt, s.q);
+  ApplyPrescribedPositions(m, t0 + dt, s);
+}
+
+// INT_MTH="RUNGE_KUTTA": classical RK4 on (q, v). Stage 1 is the evaluation of BeginStep
+// in `d`; stages 2 to 4 are evaluated in the persistent stage Data (its contact cache warm
+// from the last step), so that `d` keeps describing the step's start. Every stage is
+// checked: a non-finite stage state or acceleration stops the step with the report of
+// DescribeBlowUp. Returns "" when the step is sound.
+std::string IntegrateRungeKutta4(const Model& m, State& s, Data& d, double t0) {
+  const double dt = m.time_step;
+  IntegratorWorkspace& w = d.integrator;
+  Data& stage = d.rk4_stage.Get();
+  w.s0 = s;
+  w.stage = s;
+  PositionDerivative(m, s.q, s.v, w.dq[0]);
+  w.dv[0] = d.qdd;
+  ZeroLockedVelocities(m, s.locked, w.dv[0]);
+  const double h[3] = {0.5 * dt, 0.5 * dt, dt};
+  for (int k = 1; k < 4; ++k) {
+    State& x = w.stage;
+    x.q = w.s0.q + h[k - 1] * w.dq[k - 1];
+    NormalizeQuaternions(m, x.q);
+    x.v = w.s0.v + h[k - 1] * w.dv[k - 1];
+    x.time = t0 + h[k - 1];
+    const Data& last = k == 1 ? d : stage;
+    if (!x.q.allFinite() || !x.v.allFinite()) return DescribeBlowUp(m, last, x.time, k + 1);
+    CalcDynamics(m, x, stage);
+    if (!stage.qdd.allFinite()) return DescribeBlowUp(m, stage, x.time, k + 1);
+    w.dv[k] = stage.qdd;
+    ZeroLockedVelocities(m, x.locked, w.dv[k]);
+    PositionDerivative(m, x.q, x.v, w.dq[k]);
+  }
+  s.q = w.s0.q + dt / 6.0 * (w.dq[0] + 2 * w.dq[1] + 2 * w.dq[2] + w.dq[3]);
+  s.v = w.s0.v + dt / 6.0 * (w.dv[0] + 2 * w.dv[1] + 2 * w.dv[2] + w.dv[3]);
+  NormalizeQuaternions(m, s.q);
+  ZeroLockedVelocities(m, s.locked, s.v);
+  ApplyPrescribedVelocities(m, t0 + dt, s);
+  ApplyPrescribedPositions(m, t0 + dt, s);
+  return "";
+}
+
+// Work of the loads over the step at the mean velocity (exact for the kinetic energy
+// change of semi-implicit Euler at constant mass matrix).
+void AccumulateWork(const Model& m, State& s, Data& d, bool varying, double dissipation) {
+  const double dt = m.time_step;
+  IntegratorWorkspace& w = d.integrator;
+  w.v_mean = 0.5 * (w.v_old + s.v);
+  s.work_elements += dt * w.Q_el.dot(w.v_mean);
+  if (varying) {
+    const double work = dt * w.Q_field.dot(w.v_mean);
+    s.work_fields += work;
+    s.work_external_gross += std::abs(work);
+  }
+  s.work_dissipated += dt * dissipation;
+  for (const auto& [iv, Q] : w.Q_presc) {
+    const double work = dt * Q * w.v_mean[iv];
+    s.work_prescribed += work;
+    s.work_external_gross += std::abs(work);
+  }
+}
+
+// The report of a pair that went through the other solid (ContactLoads' deep_pair).
+std::string DescribeDeepPair(const Model& m, int pair, double t) {
+  const ContactPair& p = m.contact_pairs[pair];
+  const Contact& c = m.contacts[p.contact];
+  auto body = [&](int sf) {
+    const int b = m.surfaces[sf].frame.body;
+    return b < 0 ? std::string("the reference space") : "body '" + m.body_name[b] + "'";
+  };
+  std::ostringstream out;
+  out << "unbounded penetration at t = " << t << " s: contact '" << c.name << "' ("
+      << FormatLoc(c.loc) << "), surface '" << m.surfaces[p.surface_a].name << "' of "
+      << body(p.surface_a) << " against '" << m.surfaces[p.surface_b].name << "' of "
+      << body(p.surface_b)
+      << " penetrates deeper than the thinner solid is thick (one passed through the other)";
+  return out.str();
+}
+
+}  // namespace
+
+std::string FinishStep(const Model& m, State& s, Data& d) {
+  const double t0 = s.time;
+  const bool varying = HasVaryingField(m);
+  CalcBalanceLoads(m, s, d, varying);
+  d.integrator.v_old = s.v;
   const int deep_pair = d.loads.deep_pair;
   const double dissipation = d.loads.dissipation_power;
 
   if (!m.runge_kutta) {
-    // Semi-implicit Euler: v first, then q with the new v.
-    s.v += dt * d.qdd;
-    ZeroLockedVelocities(m, s.locked, s.v);
-    ApplyPrescribedVelocities(m, t0 + dt, s);
-    IntegratePositions(m, s.v, dt, s.q);
-    ApplyPrescribedPositions(m, t0 + dt, s);
-  } else {
-    const State s0 = s;
-    Data stage;
-    auto rate = [&](const State& x, Eigen::VectorXd& dq, Eigen::VectorXd& dv) {
-      CalcDynamics(m, x, stage);
-      dv = stage.qdd;
-      ZeroLockedVelocities(m, x.locked, dv);
-      dq = PositionDerivative(m, x.q, x.v);
-    };
-    auto at = [&](const Eigen::VectorXd& dq, const Eigen::VectorXd& dv, double h) {
-      State x = s0;
-      x.q = s0.q + h * dq;
-      NormalizeQuaternions(m, x.q);
-      x.v = s0.v + h * dv;
-      x.time = t0 + h;
-      return x;
-    };
-    Eigen::VectorXd dq1 = PositionDerivative(m, s0.q, s0.v), dv1 = d.qdd, dq2, dv2, dq3, dv3, dq4,
-                    dv4;
-    ZeroLockedVelocities(m, s0.locked, dv1);
-    rate(at(dq1, dv1, 0.5 * dt), dq2, dv2);
-    rate(at(dq2, dv2, 0.5 * dt), dq3, dv3);
-    rate(at(dq3, dv3, dt), dq4, dv4);
-    s.q = s0.q + dt / 6.0 * (dq1 + 2 * dq2 + 2 * dq3 + dq4);
-    s.v = s0.v + dt / 6.0 * (dv1 + 2 * dv2 + 2 * dv3 + dv4);
-    NormalizeQuaternions(m, s.q);
-    ZeroLockedVelocities(m, s.locked, s.v);
-    ApplyPrescribedVelocities(m, t0 + dt, s);
-    ApplyPrescribedPositions(m, t0 + dt, s);
+    if (!d.qdd.allFinite()) return DescribeBlowUp(m, d, t0, 0);
+    IntegrateEuler(m, s, d, t0);
+  } else if (std::string err = IntegrateRungeKutta4(m, s, d, t0); !err.empty()) {
+    return err;
   }
-  s.time = t0 + dt;
-
-  // Work of the loads over the step at the mean velocity (exact for the kinetic energy
-  // change of semi-implicit Euler at constant mass matrix).
-  thread_local Eigen::VectorXd v_mean;
-  v_mean = 0.5 * (v_old + s.v);
-  s.work_elements += dt * Q_el.dot(v_mean);
-  if (varying) {
-    const double w = dt * Q_field.dot(v_mean);
-    s.work_fields += w;
-    s.work_external_gross += std::abs(w);
-  }
-  s.work_dissipated += dt * dissipation;
-  for (const auto& [iv, Q] : Q_presc) {
-    const double w = dt * Q * v_mean[iv];
-    s.work_prescribed += w;
-    s.work_external_gross += std::abs(w);
-  }
+  s.time = t0 + m.time_step;
+  AccumulateWork(m, s, d, varying, dissipation);
   // The element states of the evaluation at the step's start (RK4 stages work on their
-  // own Data, so `d` still holds it).
-  // Swapped, not copied: the next evaluation starts by copying the committed states back
-  // into d.loads, and nothing reads d.loads' old states in between.
+  // own Data, so `d` still holds it). Swapped, not copied: the next evaluation starts by
+  // copying the committed states back into d.loads, and nothing reads d.loads' old states
+  // in between.
   s.hysteresis.swap(d.loads.hysteresis);
   s.contact_offset.swap(d.loads.contact_offset);
 
-  if (deep_pair >= 0) {
-    const ContactPair& p = m.contact_pairs[deep_pair];
-    const Contact& c = m.contacts[p.contact];
-    auto body = [&](int sf) {
-      const int b = m.surfaces[sf].frame.body;
-      return b < 0 ? std::string("the reference space") : "body '" + m.body_name[b] + "'";
-    };
-    std::ostringstream out;
-    out << "unbounded penetration at t = " << t0 << " s: contact '" << c.name << "' ("
-        << FormatLoc(c.loc) << "), surface '" << m.surfaces[p.surface_a].name << "' of "
-        << body(p.surface_a) << " against '" << m.surfaces[p.surface_b].name << "' of "
-        << body(p.surface_b)
-        << " penetrates deeper than the thinner solid is thick (one passed through the other)";
-    return out.str();
-  }
-  if (!s.q.allFinite() || !s.v.allFinite()) return DescribeBlowUp(m, s, d, t0);
+  if (deep_pair >= 0) return DescribeDeepPair(m, deep_pair, t0);
+  if (!s.q.allFinite() || !s.v.allFinite()) return DescribeBlowUp(m, d, t0, 0);
   return "";
+}
+
+// ---- StageData: a deep-copying owner of one Data.
+
+StageData::StageData() = default;
+StageData::~StageData() = default;
+StageData::StageData(const StageData& o)
+    : data_(o.data_ ? std::make_unique<Data>(*o.data_) : nullptr) {}
+StageData& StageData::operator=(const StageData& o) {
+  if (this == &o) return *this;
+  if (!o.data_) {
+    data_.reset();
+  } else if (data_) {
+    *data_ = *o.data_;
+  } else {
+    data_ = std::make_unique<Data>(*o.data_);
+  }
+  return *this;
+}
+StageData::StageData(StageData&&) noexcept = default;
+StageData& StageData::operator=(StageData&&) noexcept = default;
+Data& StageData::Get() {
+  if (!data_) data_ = std::make_unique<Data>();
+  return *data_;
 }
 
 }  // namespace manikin::sim

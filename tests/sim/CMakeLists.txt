@@ -16,3 +16,10 @@ add_executable(manikin_sim_tests
 target_link_libraries(manikin_sim_tests PRIVATE manikin::sim GTest::gtest_main)
 target_compile_definitions(manikin_sim_tests PRIVATE MANIKIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(manikin_sim_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS sanitize)
+
+# Counts heap allocations in the step: replaces the global operator new, so it is a binary
+# of its own (and not run under the sanitizer, whose allocator it would replace).
+add_executable(manikin_sim_alloc_tests step_alloc_test.cc)
+target_link_libraries(manikin_sim_alloc_tests PRIVATE manikin::sim GTest::gtest_main)
+target_compile_definitions(manikin_sim_alloc_tests PRIVATE MANIKIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(manikin_sim_alloc_tests DISCOVERY_MODE PRE_TEST)

@@ -12,6 +12,7 @@
 
 #include "deck_test_util.h"
 #include "manikin/sim/integrate.h"
+#include "manikin/sim/step.h"
 
 namespace manikin::sim {
 namespace {
@@ -328,15 +329,16 @@ TEST(CompileTest, PendulumPeriodThroughTheDeck) {
 </MADYMO>
 )");
   ASSERT_TRUE(c.model) << Lines(c.diag);
-  const Model& m = *c.model;
+  Model m = *c.model;
   ASSERT_EQ(m.fields.size(), 1u);
   EXPECT_NEAR(m.fields[0].constant.z(), -9.80665, 1e-12);
+  m.time_step = 1e-4;  // the deck's 1e-5 s is finer than the period needs
   State s = MakeInitialState(m);
-  Kinematics kin;
+  Data d;
   std::vector<double> crossings;
   double prev = s.q[0];
   while (crossings.size() < 3 && s.time < 10) {
-    StepEuler(m, s, 1e-4, kin);
+    ASSERT_EQ(Step(m, s, d), "");
     if (prev > 0 && s.q[0] <= 0) crossings.push_back(s.time);
     prev = s.q[0];
   }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "manikin/sim/integrate.h"
+#include "manikin/sim/step.h"
 #include "sim_test_util.h"
 
 namespace manikin::sim {
@@ -62,7 +63,11 @@ TEST(DynamicsTest, FreeFlightConservesMomentum) {
   ForwardKinematics(m, s, kin);
   const Vector6d h0 = Momentum(m, kin);
   const double T0 = KineticEnergy(m, kin);
-  for (int step = 0; step < 2000; ++step) StepRungeKutta4(m, s, 1e-4, kin);
+  // Through the step every deck runs (INT_MTH="RUNGE_KUTTA").
+  m.time_step = 1e-4;
+  m.runge_kutta = true;
+  Data d;
+  for (int step = 0; step < 2000; ++step) ASSERT_EQ(Step(m, s, d), "");
   ForwardKinematics(m, s, kin);
   const Vector6d h1 = Momentum(m, kin);
   EXPECT_LT((h1 - h0).norm(), 1e-8 * (1 + h0.norm())) << h0.transpose() << "\n" << h1.transpose();

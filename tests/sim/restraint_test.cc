@@ -219,9 +219,9 @@ TEST(RestraintTest, LoadMapsArePowerConsistent) {
       const Eigen::VectorXd Q = d.loads.tau + GeneralisedForces(single, s, d.kin, d.loads.f_ext);
       double expected = 0.0;
       const Restraint& rs = single.restraints[0];
-      for (size_t k = 0; k < rs.components.size(); ++k) {
+      for (int k = rs.first_component; k < rs.first_component + rs.ncomponents; ++k) {
         // Components here read and load the same coordinate.
-        expected -= d.loads.restraint[0][k].load.total * d.loads.restraint[0][k].rate;
+        expected -= d.loads.component[k].load.total * d.loads.component[k].rate;
       }
       EXPECT_NEAR(Q.dot(s.v), expected, 1e-9 * (1 + std::abs(expected)))
           << rs.name << " trial " << trial;
@@ -478,7 +478,8 @@ TEST(RestraintTest, StateJointScalesTheStiffnessAcrossTheReleasedJoint) {
   EXPECT_EQ(s.restraint_scale_rotational[0], 0.25);
   EXPECT_EQ(s.restraint_scale_rotational[1], 1.0);
   // Both beams have swung down about y by now; the loads follow the scales.
-  const ComponentResult &fract = d.loads.restraint[0][1], &other = d.loads.restraint[1][1];
+  const ComponentResult &fract = d.loads.component[m.restraints[0].first_component + 1],
+                        &other = d.loads.component[m.restraints[1].first_component + 1];
   ASSERT_GT(std::abs(fract.deflection), 0.05);
   ASSERT_GT(std::abs(other.deflection), 0.05);
   EXPECT_NEAR(fract.load.elastic, 0.25 * 100 * fract.deflection, 1e-9);

@@ -73,6 +73,35 @@ contains "$tmp/err" "run stopped:" "unstable run message"
 contains "$tmp/err" "at t = " "unstable run names the time"
 exists "$tmp/stiff/stiff.jps.csv" "unstable run output"
 exists "$tmp/stiff/stiff.log" "unstable run log"
+contains "$tmp/err" "the element with the largest power is the restraint 'Stiff_res' (" "unstable run names the element"
+
+# The same deck under INT_MTH="RUNGE_KUTTA" (issue 14) stops with the same report as under
+# EULER (the time, the element with the largest power and its file:line), every output
+# written up to then, exit status 1, no internal error: first caught by the energy check at
+# an output time, then, with outputs 0.5 s apart, by a non-finite RK4 stage between them.
+sed 's/TIME_STEP="1e-3"\/>/TIME_STEP="1e-3" INT_MTH="RUNGE_KUTTA"\/>/' "$tmp/stiff.xml" >"$tmp/stiff_rk.xml"
+sed 's/<CONTROL_OUTPUT TIME_STEP="1e-3">/<CONTROL_OUTPUT TIME_STEP="0.5">/' "$tmp/stiff_rk.xml" >"$tmp/stiff_rk_stage.xml"
+contains "$tmp/stiff_rk.xml" 'INT_MTH="RUNGE_KUTTA"' "RK4 deck made"
+contains "$tmp/stiff_rk_stage.xml" '<CONTROL_OUTPUT TIME_STEP="0.5">' "RK4 stage deck made"
+expect 1 "unstable RK4 run" -- "$sim" "$tmp/stiff_rk.xml" -o "$tmp/stiff_rk" --quiet
+contains "$tmp/err" "run stopped: energy blow-up at t = " "RK4 blow-up names the time"
+contains "$tmp/err" "the element with the largest power is the restraint 'Stiff_res' (${tmp}/stiff_rk.xml:9)" \
+  "RK4 blow-up names the element and its line"
+expect 1 "RK4 stage blow-up" -- "$sim" "$tmp/stiff_rk_stage.xml" -o "$tmp/stiff_rk_stage" --quiet
+contains "$tmp/err" "run stopped: the solution became non-finite at t = " "RK4 stage blow-up names the time"
+contains "$tmp/err" "(RUNGE_KUTTA stage " "RK4 stage blow-up names the stage"
+contains "$tmp/err" "the element with the largest power is the restraint 'Stiff_res' (${tmp}/stiff_rk_stage.xml:9)" \
+  "RK4 stage blow-up names the element and its line"
+if grep -q "internal error" "$tmp/err"; then echo "FAIL: RK4 blow-up is an internal error"; fails=$((fails + 1)); fi
+contains "$tmp/stiff_rk_stage/stiff_rk_stage.log" "stopped: the solution became non-finite" "RK4 log ends with the report"
+contains "$tmp/stiff_rk_stage/stiff_rk_stage.log" "energy balance error:" "RK4 log is complete"
+# The time history holds every output time before the blow-up (t = 0), the last frame of the
+# kinematics is there.
+rows=$(grep -c '^[0-9]' "$tmp/stiff_rk_stage/stiff_rk_stage.jps.csv" || true)
+if [ "${rows:-0}" -ne 1 ]; then
+  echo "FAIL: the RK4 time history has ${rows:-0} rows, not 1"; fails=$((fails + 1))
+fi
+exists "$tmp/stiff_rk_stage/stiff_rk_stage.kin.h5" "RK4 kinematics file"
 
 # ---- Initial contacts and the energy check (issue 22): a ball whose floor has its normal
 # reversed completes, but stderr and the log warn at the start (with the hint) and once when

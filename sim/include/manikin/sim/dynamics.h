@@ -32,10 +32,38 @@ void ForwardKinematics(const Model& model, const State& state, Kinematics& kin);
 void CalcFieldForces(const Model& model, const Kinematics& kin, double time,
                      std::vector<Vector6d>& f_ext, bool varying_only = false);
 
-// Generalised accelerations for generalised forces `tau` (nv) and external link forces.
-// Optionally the spatial acceleration of every link (link coordinates) and the wrench each
-// link's primitive transmits from its parent into the link, f = I^A a + p^A (Featherstone
-// section 7.3; link coordinates, about the link origin).
+// Workspace of the articulated-body algorithm (per link; only the entries of a link's own
+// primitive kind are used). Sized on first use and reused, so that a step allocates
+// nothing; it lives in the caller's Data (step.h), never in hidden static storage.
+struct AbaWorkspace {
+  std::vector<int> nv;             // (nlink) active degrees of freedom
+  std::vector<Matrix6d> IA;        // (nlink) articulated inertias
+  std::vector<Vector6d> pA, c, a;  // (nlink) bias forces, velocity products,
+                                   //   spatial accelerations
+  std::vector<MotionSubspace> U;   // (nlink) U = I^A S, general primitives
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>> Dinv;  // D^-1
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>> u;  // u = tau - S^T p^A
+  // Spherical primitives (S = [1; 0]): fixed-size blocks.
+  std::vector<Eigen::Matrix<double, 6, 3>> U3;
+  std::vector<Eigen::Matrix3d> Dinv3;
+  std::vector<Eigen::Vector3d> u3;
+  std::vector<Matrix6d> L6;  // free primitives: Cholesky factor (lower) of I^A
+  // One-axis primitives (revolute, prismatic): the axis, U, a scalar D and u.
+  std::vector<Vector6d> U1, S1;
+  std::vector<double> D1, u1;
+};
+
+// Generalised accelerations `qdd` (nv) for generalised forces `tau` (nv) and external link
+// forces, through the workspace `ws`. Optionally the spatial acceleration of every link
+// (link coordinates) and the wrench each link's primitive transmits from its parent into
+// the link, f = I^A a + p^A (Featherstone section 7.3; link coordinates, about the link
+// origin). Allocates nothing once `ws`, `qdd` and the outputs have their sizes.
+void ForwardDynamics(const Model& model, const State& state, const Kinematics& kin,
+                     const Eigen::VectorXd& tau, const std::vector<Vector6d>& f_ext,
+                     AbaWorkspace& ws, Eigen::VectorXd& qdd,
+                     std::vector<Vector6d>* a_link = nullptr,
+                     std::vector<Vector6d>* f_joint = nullptr);
+// The same with a workspace of its own (for tests and one-off evaluations).
 Eigen::VectorXd ForwardDynamics(const Model& model, const State& state, const Kinematics& kin,
                                 const Eigen::VectorXd& tau, const std::vector<Vector6d>& f_ext,
                                 std::vector<Vector6d>* a_link = nullptr,
@@ -45,9 +73,11 @@ Eigen::VectorXd ForwardDynamics(const Model& model, const State& state, const Ki
 // forces on the subtree of link i. Their product with v is the power of f_ext.
 Eigen::VectorXd GeneralisedForces(const Model& model, const State& state, const Kinematics& kin,
                                   const std::vector<Vector6d>& f_ext);
-// The same into `tau` (resized to nv), reusing its storage.
+// The same into `tau` (resized to nv), with `subtree` (nlink) as the workspace of the
+// subtree sums; both reuse their storage.
 void GeneralisedForces(const Model& model, const State& state, const Kinematics& kin,
-                       const std::vector<Vector6d>& f_ext, Eigen::VectorXd& tau);
+                       const std::vector<Vector6d>& f_ext, Eigen::VectorXd& tau,
+                       std::vector<Vector6d>& subtree);
 
 // Generalised forces that produce accelerations `qdd`, and the wrench each link's joint
 // primitive transmits from its parent into the link (link coordinates), in `f_joint`.

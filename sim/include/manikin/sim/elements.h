@@ -48,10 +48,11 @@ enum class RestraintKind {
 // Coordinates per kind: CARDAN 0..2 = R1..R3; JOINT the joint's degrees of freedom in order;
 // SIX_DOF 0..2 = D1..D3, 3..5 = R1..R3; POINT 0..2 = D1..D3; FLEX_TORS 0 = bending,
 // 1 = torsion; KELVIN 0 = elongation.
+// Stored flat in Model::restraint_components, each restraint's components contiguous.
 struct RestraintComponent {
   int dof = 0;
   int load = 0;
-  LoadCharacteristic characteristic;
+  int characteristic = 0;   // index into Model::characteristics
   int hysteresis = 0;       // index into State::hysteresis
   bool rotational = false;  // an angle (R1..R3, bending, torsion), else a length
 };
@@ -63,7 +64,8 @@ struct Restraint {
   RestraintKind kind = RestraintKind::kCardan;
   AttachedFrame frame1, frame2;  // coordinate systems, or the two points of KELVIN/POINT
   JointIndex joint = -1;         // JOINT and SIX_DOF
-  std::vector<RestraintComponent> components;
+  int first_component = 0;       // into Model::restraint_components
+  int ncomponents = 0;
   double undeformed_length = 0.0;  // [m] KELVIN
   double ramp_start = 0.0;         // [s] RAMP: load factor 0 before, 1 after ramp_end,
   double ramp_end = 0.0;           // [s]   linear in between (no ramp when equal)
@@ -196,6 +198,8 @@ struct Contact {
   int npairs = 0;
 };
 
+// One candidate pair (the hot data of the contact loop: indices only; the tables are pooled
+// in Model::characteristics, names and deck locations are the contact's and surfaces').
 struct ContactPair {
   int contact = 0;
   int surface_a = 0, surface_b = 0;  // Model::surfaces
@@ -203,8 +207,8 @@ struct ContactPair {
   // The deck's master and slave surface (the pair itself is ordered for its query).
   int master() const { return a_is_master ? surface_a : surface_b; }
   int slave() const { return a_is_master ? surface_b : surface_a; }
-  LoadCharacteristic characteristic;  // force [N] of penetration [m], per CONTACT_TYPE
-  int hysteresis = 0;                 // index into State::hysteresis
+  int characteristic = 0;  // Model::characteristics: force [N] of penetration [m], per CONTACT_TYPE
+  int hysteresis = 0;      // index into State::hysteresis
 };
 
 }  // namespace manikin::sim

@@ -41,7 +41,9 @@ struct ElementLoads {
   std::vector<Vector6d> f_ext;              // (nlink) external spatial forces, link coordinates
   Eigen::VectorXd tau;                      // (nv) generalised forces (joint restraints)
   std::vector<HysteresisState> hysteresis;  // (nhysteresis) the states after this evaluation
-  std::vector<std::vector<ComponentResult>> restraint;  // (nrestraint) x components
+  // (ncomponent) per restraint component, as Model::restraint_components: the components
+  // of restraint r are [first_component, first_component + ncomponents).
+  std::vector<ComponentResult> component;
   double dissipation_power = 0.0;   // [W] damping + friction power (<= 0 when resisting)
   std::vector<int> gimbal_guarded;  // restraints whose Cardan map hit the singularity
   // Contacts.
@@ -56,6 +58,9 @@ struct ElementLoads {
   std::vector<double> contact_pair_power;
   int active_pairs = 0;  // pairs touching in this evaluation
   int deep_pair = -1;    // a pair penetrating deeper than its ellipsoid allows, or -1
+  // Workspace of CalcRestraintLoads (at most six entries): one restraint's coordinates
+  // [m | rad], their rates [m/s | rad/s] and the generalised loads [N | N*m].
+  std::vector<double> restraint_x, restraint_xd, restraint_Q;
 };
 
 // A surface placed in the reference space for this evaluation (the member of its kind).

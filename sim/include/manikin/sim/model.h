@@ -107,8 +107,12 @@ struct Model {
 
   // ---- Loads and elements.
   std::vector<AccelerationField> fields;
+  // Characteristics in use (CHARACTERISTIC.LOAD / .CONTACT as compiled for their user,
+  // e.g. with a restraint's friction load), pooled: components and pairs refer by index.
+  std::vector<LoadCharacteristic> characteristics;
   std::vector<Restraint> restraints;
-  int nhysteresis = 0;  // hysteresis states of all characteristics
+  std::vector<RestraintComponent> restraint_components;  // (ncomponent) by restraint, in order
+  int nhysteresis = 0;                                   // hysteresis states of all characteristics
   std::vector<Sensor> sensors;
   std::vector<Switch> switches;
   std::vector<JointStateChange> joint_state_changes;

@@ -5,7 +5,10 @@
 // Data holds what a step computes (not state): it is reused from step to step.
 
 #include <Eigen/Dense>
+#include <array>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "manikin/sim/dynamics.h"
@@ -14,6 +17,38 @@
 
 namespace manikin::sim {
 
+struct Data;
+
+// A Data owned by another one that copies deeply (the RK4 stages' evaluation inside the
+// step's Data). Made on first use: an EULER run never makes one.
+class StageData {
+ public:
+  StageData();
+  ~StageData();
+  StageData(const StageData& other);
+  StageData& operator=(const StageData& other);
+  StageData(StageData&&) noexcept;
+  StageData& operator=(StageData&&) noexcept;
+  Data& Get();  // made when first asked for
+ private:
+  std::unique_ptr<Data> data_;
+};
+
+// Scratch of FinishStep and the RK4 stages, sized in the first step and reused.
+struct IntegratorWorkspace {
+  Eigen::VectorXd Q_el;                         // (nv) generalised element loads
+  Eigen::VectorXd Q_field;                      // (nv) of the time-varying field parts
+  std::vector<Vector6d> f_varying;              // (nlink) link loads of the varying field parts
+  std::vector<Vector6d> subtree;                // (nlink) GeneralisedForces' subtree sums
+  std::vector<std::pair<int, double>> Q_presc;  // (velocity index, load) of prescribed motion
+  Eigen::VectorXd v_old, v_mean;                // (nv) velocities at the start, mean over the step
+  // RK4: the state at the start of the step, the stage state and the stage rates.
+  State s0, stage;
+  std::array<Eigen::VectorXd, 4> dq, dv;  // (nq), (nv) per stage
+};
+
+// What a step computes (not state): reused from step to step, so that after the first
+// step an EULER step allocates nothing. Every scratch buffer of the step lives here.
 struct Data {
   Kinematics kin;
   ElementLoads loads;             // element loads (restraints, contacts)
@@ -24,6 +59,11 @@ struct Data {
   std::vector<Vector6d> a_link;   // (nlink) spatial accelerations, link coordinates
   std::vector<Vector6d> f_joint;  // (nlink) wrench transmitted into each link
   std::vector<double> sensor;     // (nsensor) sensor values at state.time
+  AbaWorkspace aba;               // articulated-body algorithm
+  IntegratorWorkspace integrator;
+  // RK4: the evaluation of stages 2 to 4, kept from step to step (its contact cache stays
+  // warm), so that `loads`, `kin` and the rest above still describe the step's start.
+  StageData rk4_stage;
 };
 
 // Everything at `state` without changing it: kinematics, loads, accelerations, the
@@ -68,13 +108,16 @@ std::string DescribeEnergyCarriers(const Model& model, const Data& data,
 // unlock is evaluated again, free). Output is recorded between the two halves.
 // Returns the joints a STATE.JOINT released in this call.
 std::vector<JointIndex> BeginStep(const Model& model, State& state, Data& data);
-// The second half: integrates over model.time_step from what BeginStep evaluated, commits
-// the hysteresis states and the energy terms. Returns "" or what became non-finite.
+// The second half: integrates over model.time_step from what BeginStep evaluated, by the
+// model's method (INT_MTH, integrate.h), commits the hysteresis states and the energy
+// terms. Returns "" or what went wrong (below).
 std::string FinishStep(const Model& model, State& state, Data& data);
 
-// BeginStep then FinishStep: one step of model.time_step by the model's method. The first
-// non-finite value found (acceleration, coordinate, element load) is described in the returned
-// string, with the element and the time; "" when the step is sound.
+// BeginStep then FinishStep: one step of model.time_step by the model's method. A step
+// that produces a non-finite value (an acceleration or an element load in any evaluation,
+// RK4 stages included, or a coordinate) is described in the returned string: the time, the
+// element with the largest power and its deck location (DescribeEnergyCarriers); "" when
+// the step is sound. The state is then not to be stepped again.
 std::string Step(const Model& model, State& state, Data& data);
 
 }  // namespace manikin::sim
