@@ -257,9 +257,7 @@ void Compiler::Restraints() {
     const Node& n = *ix_.at(e).node;
     if (n.name.rfind("RESTRAINT.", 0) != 0) continue;
     Restraint r;
-    r.name = std::string(Trim(n.Value("NAME")));
-    r.path = ix_.Path(e);
-    r.loc = ix_.Loc(e);
+    const SourceLoc loc = ix_.Loc(e);
     bool ok = true;
     auto need = [&](std::optional<AttachedFrame> f, AttachedFrame& into) {
       if (f)
@@ -270,7 +268,7 @@ void Compiler::Restraints() {
     auto joint = [&]() -> JointIndex {
       const auto it = joint_index_.find(Ref(ix_, e, "JOINT", kRefJoint));
       if (it == joint_index_.end()) {
-        diag_.Error(r.loc, ix_.Describe(e) + ": its JOINT is not part of the simulated tree");
+        diag_.Error(loc, ix_.Describe(e) + ": its JOINT is not part of the simulated tree");
         ok = false;
         return -1;
       }
@@ -357,12 +355,15 @@ void Compiler::Restraints() {
       continue;
     }
     if (!ok) {
-      diag_.Error(r.loc, ix_.Describe(e) +
-                             " cannot be compiled: its coordinate systems or points do not "
-                             "resolve (see manikin-check)");
+      diag_.Error(loc, ix_.Describe(e) +
+                           " cannot be compiled: its coordinate systems or points do not "
+                           "resolve (see manikin-check)");
       continue;
     }
     model_.restraints.push_back(std::move(r));
+    model_.restraint_name.emplace_back(Trim(n.Value("NAME")));
+    model_.restraint_path.push_back(ix_.Path(e));
+    model_.restraint_loc.push_back(loc);
     restraint_index_[e] = static_cast<int>(model_.restraints.size()) - 1;
   }
 }

@@ -398,11 +398,12 @@ void Compiler::OutputChannelsOf(ElementIndex o, AddFn&& add) {
                                     it->second,
                                     static_cast<int>(k),
                                     part,
-                                    {LastName(r.path), dof + " " + kParts[part], unit, "NONE"},
+                                    {LastName(model_.restraint_path[it->second]),
+                                     dof + " " + kParts[part], unit, "NONE"},
                                     0,
                                     false,
                                     false,
-                                    r.path});
+                                    model_.restraint_path[it->second]});
         }
       }
     }

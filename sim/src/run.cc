@@ -582,9 +582,8 @@ void LogStepEvents(const Model& m, const State& s, const Data& d,
   for (int r : d.loads.gimbal_guarded) {
     if (gimbal_reported[r]) continue;
     gimbal_reported[r] = true;
-    const Restraint& rs = m.restraints[r];
-    log << "t = " << s.time << " s: warning: restraint " << rs.path << " (" << rs.loc.file << ":"
-        << rs.loc.line
+    log << "t = " << s.time << " s: warning: restraint " << m.restraint_path[r] << " ("
+        << FormatLoc(m.restraint_loc[r])
         << ") is at gimbal lock (its second Cardan angle within 0.6 degrees of +-90); its torque "
            "is held bounded there\n";
   }

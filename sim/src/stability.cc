@@ -145,19 +145,22 @@ void CheckStability(const Model& m, Diagnostics& diag) {
           ch.damping_coefficient * MaxValue(ch.damping_amplification_function, 1.0) +
           MaxSlope(ch.damping_velocity_function) + ch.friction_load / ch.friction_velocity;
       const double k_limit = 4.0 * m_eff / (dt * dt), c_limit = 2.0 * m_eff / dt;
-      const std::string what = "restraint '" + rs.name + "' component " + std::to_string(k + 1);
+      const std::string what =
+          "restraint '" + m.restraint_name[r] + "' component " + std::to_string(k + 1);
       if (stiffness > k_limit) {
-        diag.Warning(rs.loc, what + ": stiffness " + Num(stiffness) +
-                                 " is beyond the stability limit " + Num(k_limit) +
-                                 " of the time step " + Num(dt) + " s for its effective mass " +
-                                 Num(m_eff) + " (SI units); the run may become unstable");
+        diag.Warning(m.restraint_loc[r], what + ": stiffness " + Num(stiffness) +
+                                             " is beyond the stability limit " + Num(k_limit) +
+                                             " of the time step " + Num(dt) +
+                                             " s for its effective mass " + Num(m_eff) +
+                                             " (SI units); the run may become unstable");
       }
       if (damping > c_limit) {
-        diag.Warning(rs.loc, what + ": damping " + Num(damping) +
-                                 " (with friction regularisation) is beyond the "
-                                 "stability limit " +
-                                 Num(c_limit) + " of the time step " + Num(dt) +
-                                 " s for its effective mass " + Num(m_eff) + " (SI units)");
+        diag.Warning(m.restraint_loc[r], what + ": damping " + Num(damping) +
+                                             " (with friction regularisation) is beyond the "
+                                             "stability limit " +
+                                             Num(c_limit) + " of the time step " + Num(dt) +
+                                             " s for its effective mass " + Num(m_eff) +
+                                             " (SI units)");
       }
     }
   }

@@ -286,10 +286,11 @@ std::string DescribeBlowUp(const Model& m, const Data& d, double t, int stage) {
     for (int k = rs.first_component; k < rs.first_component + rs.ncomponents; ++k) {
       const ComponentResult& c = d.loads.component[k];
       if (std::isfinite(c.load.total) && std::isfinite(c.deflection)) continue;
-      if (rs.loc.file == lead.file && rs.loc.line == lead.line)
+      const SourceLoc& loc = m.restraint_loc[r];
+      if (loc.file == lead.file && loc.line == lead.line)
         out << "; its load is ";
       else
-        out << "; restraint '" << rs.name << "' (" << FormatLoc(rs.loc) << ") has load ";
+        out << "; restraint '" << m.restraint_name[r] << "' (" << FormatLoc(loc) << ") has load ";
       out << c.load.total << " at deflection " << c.deflection;
       return out.str();
     }
@@ -345,8 +346,8 @@ std::string DescribeEnergyCarriers(const Model& m, const Data& d, SourceLoc* lar
     BodyIndex b1 = r.frame1.body, b2 = r.frame2.body;
     if (r.joint >= 0) b1 = ParentBodyOfJoint(m, r.joint), b2 = m.joint_child_body[r.joint];
     std::ostringstream o;
-    o << "'" << r.name << "' (" << FormatLoc(r.loc) << ") between " << body(b1) << " and "
-      << body(b2) << ": load " << best_load;
+    o << "'" << m.restraint_name[best_r] << "' (" << FormatLoc(m.restraint_loc[best_r])
+      << ") between " << body(b1) << " and " << body(b2) << ": load " << best_load;
     restraint = o.str();
   }
   // The contact with the largest power |sum of its pairs' power|, and its strongest pair.
@@ -386,7 +387,7 @@ std::string DescribeEnergyCarriers(const Model& m, const Data& d, SourceLoc* lar
     if (best_r >= 0) {
       out << "; the element with the largest power is the restraint " << restraint << ", "
           << flow(best_flow);
-      if (largest_power) *largest_power = m.restraints[best_r].loc;
+      if (largest_power) *largest_power = m.restraint_loc[best_r];
     }
     // The contact with the largest force.
     int best_c = -1;

@@ -224,7 +224,7 @@ TEST(RestraintTest, LoadMapsArePowerConsistent) {
         expected -= d.loads.component[k].load.total * d.loads.component[k].rate;
       }
       EXPECT_NEAR(Q.dot(s.v), expected, 1e-9 * (1 + std::abs(expected)))
-          << rs.name << " trial " << trial;
+          << m.restraint_name[r] << " trial " << trial;
     }
   }
 }

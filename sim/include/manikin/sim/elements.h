@@ -57,10 +57,9 @@ struct RestraintComponent {
   bool rotational = false;  // an angle (R1..R3, bending, torsion), else a length
 };
 
+// The data the load loop reads; the restraint's name, path and deck location are in
+// Model::restraint_name / _path / _loc (for reports), not here.
 struct Restraint {
-  std::string name;
-  std::string path;
-  SourceLoc loc;
   RestraintKind kind = RestraintKind::kCardan;
   AttachedFrame frame1, frame2;  // coordinate systems, or the two points of KELVIN/POINT
   JointIndex joint = -1;         // JOINT and SIX_DOF

@@ -111,6 +111,9 @@ struct Model {
   // e.g. with a restraint's friction load), pooled: components and pairs refer by index.
   std::vector<LoadCharacteristic> characteristics;
   std::vector<Restraint> restraints;
+  // Of each restraint (nrestraint), for reports and outputs: NAME, full path, deck location.
+  std::vector<std::string> restraint_name, restraint_path;
+  std::vector<SourceLoc> restraint_loc;
   std::vector<RestraintComponent> restraint_components;  // (ncomponent) by restraint, in order
   int nhysteresis = 0;                                   // hysteresis states of all characteristics
   std::vector<Sensor> sensors;
