@@ -15,6 +15,7 @@ add_library(manikin_sim
   src/model.cc
   src/restraints.cc
   src/run.cc
+  src/run_checks.cc
   src/stability.cc
   src/step.cc
   src/summary.cc

@@ -245,7 +245,13 @@ void Compiler::AddComponent(Restraint& r, ElementIndex user, ElementIndex ch_ele
   ch->damping_coefficient += extra_damping;
   const std::string name = RestraintDofName(r, dof);
   const bool rotational = name[0] == 'R' || name == "bending" || name == "torsion";
-  r.components.push_back({dof, load, std::move(*ch), model_.nhysteresis++, rotational});
+  // Into the model's pools: the characteristic, and the component after the restraint's
+  // others (a restraint's components are added in one go, so they are contiguous).
+  if (r.ncomponents == 0) r.first_component = static_cast<int>(model_.restraint_components.size());
+  model_.restraint_components.push_back({dof, load, static_cast<int>(model_.characteristics.size()),
+                                         model_.nhysteresis++, rotational});
+  model_.characteristics.push_back(std::move(*ch));
+  ++r.ncomponents;
 }
 
 void Compiler::Restraints() {
@@ -253,9 +259,7 @@ void Compiler::Restraints() {
     const Node& n = *ix_.at(e).node;
     if (n.name.rfind("RESTRAINT.", 0) != 0) continue;
     Restraint r;
-    r.name = std::string(Trim(n.Value("NAME")));
-    r.path = ix_.Path(e);
-    r.loc = ix_.Loc(e);
+    const SourceLoc loc = ix_.Loc(e);
     bool ok = true;
     auto need = [&](std::optional<AttachedFrame> f, AttachedFrame& into) {
       if (f)
@@ -266,7 +270,7 @@ void Compiler::Restraints() {
     auto joint = [&]() -> JointIndex {
       const auto it = joint_index_.find(Ref(ix_, e, "JOINT", kRefJoint));
       if (it == joint_index_.end()) {
-        diag_.Error(r.loc, ix_.Describe(e) + ": its JOINT is not part of the simulated tree");
+        diag_.Error(loc, ix_.Describe(e) + ": its JOINT is not part of the simulated tree");
         ok = false;
         return -1;
       }
@@ -352,12 +356,15 @@ void Compiler::Restraints() {
       continue;
     }
     if (!ok) {
-      diag_.Error(r.loc, ix_.Describe(e) +
-                             " cannot be compiled: its coordinate systems or points do not "
-                             "resolve (see manikin-check)");
+      diag_.Error(loc, ix_.Describe(e) +
+                           " cannot be compiled: its coordinate systems or points do not "
+                           "resolve (see manikin-check)");
       continue;
     }
     model_.restraints.push_back(std::move(r));
+    model_.restraint_name.emplace_back(Trim(n.Value("NAME")));
+    model_.restraint_path.push_back(ix_.Path(e));
+    model_.restraint_loc.push_back(loc);
     restraint_index_[e] = static_cast<int>(model_.restraints.size()) - 1;
   }
 }
