@@ -63,6 +63,39 @@ add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(tools)
 
+# Installation: the libraries as the CMake package `manikin` (find_package(manikin), targets
+# manikin::core, manikin::sim, ...), their public headers, and the tools. The exported
+# targets carry the Eigen alignment pin (libcore/CMakeLists.txt) but not -march=native,
+# which stays a build-machine choice of this project (docs/architecture.md).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(MANIKIN_INSTALLED_LIBRARIES)
+foreach(lib manikin_core manikin_sim manikin_scale manikin_injury manikin_render)
+  if(TARGET ${lib})
+    string(REPLACE "manikin_" "" name ${lib})
+    set_target_properties(${lib} PROPERTIES EXPORT_NAME ${name})
+    get_target_property(dir ${lib} SOURCE_DIR)
+    install(DIRECTORY ${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    list(APPEND MANIKIN_INSTALLED_LIBRARIES ${lib})
+  endif()
+endforeach()
+install(TARGETS ${MANIKIN_INSTALLED_LIBRARIES} EXPORT manikinTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS manikin-check manikin-sim manikin-injury manikin-jntpos manikin-scale
+                manikin-render
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(MANIKIN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/manikin)
+install(EXPORT manikinTargets NAMESPACE manikin:: DESTINATION ${MANIKIN_CMAKE_DIR})
+configure_package_config_file(cmake/manikinConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/manikinConfig.cmake INSTALL_DESTINATION ${MANIKIN_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/manikinConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/manikinConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/manikinConfigVersion.cmake
+        DESTINATION ${MANIKIN_CMAKE_DIR})
+
 if(MANIKIN_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

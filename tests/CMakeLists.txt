@@ -109,3 +109,16 @@ add_test(NAME tool.all_command_lines
           $<TARGET_FILE:manikin-jntpos> $<TARGET_FILE:manikin-scale> $<TARGET_FILE:manikin-render>
           $<TARGET_FILE:manikin-deckref>)
 set_tests_properties(tool.all_command_lines PROPERTIES LABELS "tools")
+
+# An outside client of the installed package, built without the libraries' -march=native,
+# compiles two decks and steps them (tests/client/; about a minute: it installs, configures
+# and compiles a program).
+add_test(NAME build.client_without_native
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/client/client_test.sh
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/client
+          ${CMAKE_CXX_COMPILER})
+set_tests_properties(build.client_without_native PROPERTIES LABELS "build")
+# The size rules of STYLE.md (files at most 900 lines, functions at most 120) over the libraries.
+add_test(NAME build.check_sizes
+  COMMAND ${MANIKIN_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/check-sizes.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(build.check_sizes PROPERTIES LABELS "build;style")
