@@ -32,3 +32,11 @@ target_include_directories(manikin_core
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(manikin_core PUBLIC Eigen3::Eigen PRIVATE tinyxml2::tinyxml2)
 target_link_libraries(manikin_core PRIVATE HDF5::HDF5)  # only in src/kinematics_file.cc
+# Eigen aligns fixed-size matrices to the widest SIMD unit the compiler targets (16 bytes with
+# SSE2, 32 with AVX) and allocates its heap blocks with its own allocator when that is wider
+# than malloc's 16. Pinned for the libraries and every client: 16-byte alignment, heap blocks
+# from malloc, so that Model, State and Data have one layout and one allocator whether or not
+# a file is built with -march=native (docs/architecture.md, "Building and compile flags").
+target_compile_definitions(manikin_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16
+                                               EIGEN_MAX_STATIC_ALIGN_BYTES=16
+                                               EIGEN_MALLOC_ALREADY_ALIGNED=1)

@@ -7,6 +7,16 @@
 
 #include "manikin/core/rotation.h"
 
+// The libraries and their clients must agree on Eigen's alignment and allocator, or the
+// types below and every struct holding them differ in layout and in who may free their
+// memory (docs/architecture.md, "Building and compile flags"). The CMake targets define
+// these; a build by hand must too.
+#if EIGEN_MAX_ALIGN_BYTES != 16 || EIGEN_MAX_STATIC_ALIGN_BYTES != 16 || \
+    !EIGEN_MALLOC_ALREADY_ALIGNED
+#error "manikin: define EIGEN_MAX_ALIGN_BYTES=16, EIGEN_MAX_STATIC_ALIGN_BYTES=16 and"
+#error "EIGEN_MALLOC_ALREADY_ALIGNED=1 (set by the manikin CMake targets)"
+#endif
+
 namespace manikin {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
