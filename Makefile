@@ -1,6 +1,9 @@
 # Manikin: the two commands of the README, and a few more for developers.
 #   make demo   install missing Debian packages, build Release, run the main job
-#   make test   install missing Debian packages, build, run the whole suite (incl. sanitizers)
+#   make test   install missing Debian packages, check the formatting, build, run the whole
+#               suite (incl. sanitizers)
+#   make format-check  clang-format over the tracked C++ files, changing nothing
+#   make lint   clang-tidy (.clang-tidy) over the library and tool sources
 #   make bench  run the Google Benchmark programs
 #   make docs   regenerate docs/deck-reference.md from the schema table
 
@@ -14,7 +17,7 @@ export CCACHE_NOHASHDIR := 1
 BUILD ?= build/release
 ASAN  ?= build/asan
 
-.PHONY: all deps build demo test test-fast test-sanitize bench docs family settle clean
+.PHONY: all deps build demo test test-fast test-sanitize format-check lint bench docs family settle clean
 
 all: build
 
@@ -28,7 +31,9 @@ build: deps
 demo: build
 	@tools/demo.sh $(BUILD)
 
-test: test-fast test-sanitize
+# The formatting is checked first (a second), so that a badly formatted change fails before the
+# build. Prerequisites run left to right (no -j on make itself; JOBS goes to cmake and ctest).
+test: format-check test-fast test-sanitize
 
 test-fast: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
@@ -39,6 +44,22 @@ test-sanitize: deps
 	@cmake -S . -B $(ASAN) -DCMAKE_BUILD_TYPE=Debug -DMANIKIN_SANITIZE=ON -DMANIKIN_BUILD_BENCH=OFF >/dev/null
 	@cmake --build $(ASAN) -j$(JOBS) --target manikin_core_tests manikin_sim_tests manikin_render_tests manikin-check manikin-sim manikin-injury manikin-jntpos manikin-scale
 	@ctest --test-dir $(ASAN) -L sanitize --output-on-failure -j$(JOBS)
+
+# The tracked C++ sources against .clang-format (STYLE.md §9); names every file that differs.
+format-check: deps
+	@git ls-files -z '*.cc' '*.h' | xargs -0 clang-format --dry-run -Werror
+	@echo "format-check: $$(git ls-files '*.cc' '*.h' | wc -l) files formatted"
+
+# clang-tidy (.clang-tidy: the checks and why some are off) over the sources of the libraries and
+# tools, tests excluded, with the compile commands of $(BUILD); any finding fails. Slow: minutes.
+# -Wno-unknown-warning-option: clang does not know some of GCC's -Wno-* options in the commands.
+LINT_DIRS := libcore sim scale injury render tools
+lint: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@git ls-files -z $(foreach d,$(LINT_DIRS),'$(d)/*.cc') | \
+	  xargs -0 -n 4 -P $(JOBS) clang-tidy -p $(BUILD) --quiet --warnings-as-errors='*' \
+	    --extra-arg=-Wno-unknown-warning-option
+	@echo "lint: clean"
 
 bench: build
 	@for b in $(BUILD)/bench/manikin_bench_*; do echo "== $$b"; $$b; done

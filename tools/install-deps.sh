@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ccache pkg-config
+  build-essential cmake ccache pkg-config clang-format clang-tidy
   libeigen3-dev libtinyxml2-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev libosmesa6-dev libassimp-dev libcgal-dev
