@@ -140,8 +140,8 @@ Colour PaletteColour(int index) {
       {0.86f, 0.60f, 0.45f}, {0.38f, 0.56f, 0.80f}, {0.56f, 0.74f, 0.45f}, {0.82f, 0.70f, 0.36f},
       {0.64f, 0.50f, 0.76f}, {0.42f, 0.72f, 0.74f}, {0.82f, 0.46f, 0.54f}, {0.70f, 0.62f, 0.48f},
       {0.44f, 0.48f, 0.66f}, {0.62f, 0.62f, 0.62f}};
-  constexpr int n = sizeof(kPalette) / sizeof(kPalette[0]);
-  return kPalette[((index % n) + n) % n];
+  constexpr int kN = sizeof(kPalette) / sizeof(kPalette[0]);
+  return kPalette[((index % kN) + kN) % kN];
 }
 
 SceneGeometry BuildSceneGeometry(const KinematicsGeometry& g, const SceneOptions& o) {
