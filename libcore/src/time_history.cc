@@ -28,13 +28,13 @@ bool NeedsQuotes(std::string_view s) {
 
 }  // namespace
 
-void AppendCsvCell(std::string& out, std::string_view s) {
-  if (!NeedsQuotes(s)) {
-    out += s;
+void AppendCsvCell(std::string& out, std::string_view cell) {
+  if (!NeedsQuotes(cell)) {
+    out += cell;
     return;
   }
   out += '"';
-  for (char c : s) {
+  for (char c : cell) {
     if (c == '"') out += '"';
     out += c;
   }
