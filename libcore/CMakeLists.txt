@@ -41,3 +41,11 @@ option(MANIKIN_ASSERTS "Check MANIKIN_ASSERT invariants in every build type" OFF
 if(MANIKIN_ASSERTS OR MANIKIN_SANITIZE)
   target_compile_definitions(manikin_core PUBLIC MANIKIN_ENABLE_ASSERTS)
 endif()
+# Eigen aligns fixed-size matrices to the widest SIMD unit the compiler targets (16 bytes with
+# SSE2, 32 with AVX) and allocates its heap blocks with its own allocator when that is wider
+# than malloc's 16. Pinned for the libraries and every client: 16-byte alignment, heap blocks
+# from malloc, so that Model, State and Data have one layout and one allocator whether or not
+# a file is built with -march=native (docs/architecture.md, "Building and compile flags").
+target_compile_definitions(manikin_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16
+                                               EIGEN_MAX_STATIC_ALIGN_BYTES=16
+                                               EIGEN_MALLOC_ALREADY_ALIGNED=1)
