@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "manikin/core/deck_reader.h"
@@ -219,6 +220,74 @@ std::string JoinCells(const std::vector<std::string>& cells) {
 
 // ---------------------------------------------------------------- .par
 
+namespace {
+
+// Reports a problem at a line of the parameter model.
+using ErrorAt = std::function<void(int line, std::string message)>;
+
+// A DIMENSION of the reference anthropometry: its value in SI and its source.
+void ReadDimension(const Node& n, ParModel& par, const ErrorAt& err) {
+  const std::string key(n.Value("KEY"));
+  const DimensionDef* def = FindDimension(key);
+  if (!def) {
+    err(n.line,
+        "DIMENSION KEY '" + key + "' is not one of the 35 dimensions (docs/anthropometry.md)");
+    return;
+  }
+  const auto v = ParseNumber(Trim(n.Value("VALUE")));
+  const auto si = v ? ToSi(*v, Trim(n.Value("UNIT")), def->kind) : std::nullopt;
+  if (!v || !si || !(*si > 0)) {
+    err(n.line, "DIMENSION '" + key + "': VALUE '" + std::string(n.Value("VALUE")) + "' UNIT '" +
+                    std::string(n.Value("UNIT")) +
+                    "' is not a positive value in kg, g, lb, N, m, cm, mm or in");
+    return;
+  }
+  if (par.reference.count(key)) err(n.line, "DIMENSION '" + key + "' is given twice");
+  par.reference[key] = *si;
+  par.reference_source[key] = std::string(n.Value("SOURCE"));
+}
+
+// A MEASURE: how a dimension is measured on the model and which part directions it adjusts.
+MeasureSpec ReadMeasure(const Node& n, const ParModel& par, const ErrorAt& err) {
+  MeasureSpec m;
+  m.dimension = std::string(n.Value("DIMENSION"));
+  m.line = n.line;
+  m.type = std::string(n.Value("TYPE"));
+  m.posture = std::string(n.Value("POSTURE"));
+  m.top = Words(n.Value("TOP"));
+  m.bottom = Words(n.Value("BOTTOM"));
+  m.surfaces = Words(n.Value("SURFACES"));
+  if (!FindDimension(m.dimension))
+    err(n.line, "MEASURE DIMENSION '" + m.dimension + "' is not a dimension key");
+  const bool two = m.type == "HEIGHT" || m.type == "LENGTH_X";
+  const bool one = m.type == "BREADTH" || m.type == "DEPTH";
+  if (!two && !one && m.type != "MASS") {
+    err(n.line, "MEASURE TYPE '" + m.type + "' is not HEIGHT, LENGTH_X, BREADTH, DEPTH or MASS");
+  }
+  if (two && (m.top.empty() || m.bottom.empty()))
+    err(n.line, "MEASURE " + m.type + " needs TOP and BOTTOM surfaces");
+  if (one && m.surfaces.empty()) err(n.line, "MEASURE " + m.type + " needs SURFACES");
+  if (!m.posture.empty() &&
+      std::none_of(par.postures.begin(), par.postures.end(),
+                   [&](const PostureSpec& p) { return p.name == m.posture; })) {
+    err(n.line, "MEASURE POSTURE '" + m.posture + "' is not a POSTURE of this file");
+  }
+  for (const std::string& w : Words(n.Value("ADJUST"))) {
+    const size_t dot = w.find('.');
+    const int p = dot == std::string::npos ? -1 : PartIndex(w.substr(0, dot));
+    const std::string dir = dot == std::string::npos ? "" : w.substr(dot + 1);
+    const int k = dir == "depth" ? 0 : dir == "breadth" ? 1 : dir == "length" ? 2 : -1;
+    if (p < 0 || k < 0) {
+      err(n.line, "MEASURE ADJUST '" + w + "' is not PART.depth|breadth|length");
+      continue;
+    }
+    m.adjust.emplace_back(p, k);
+  }
+  return m;
+}
+
+}  // namespace
+
 std::optional<ParModel> ReadParModel(const std::string& path, Diagnostics& diag) {
   ReadOptions ro;
   ro.resolve_includes = false;
@@ -229,7 +298,7 @@ std::optional<ParModel> ReadParModel(const std::string& path, Diagnostics& diag)
   if (read_diag.HasErrors() || d.documents.empty() || !d.main().root()) return std::nullopt;
   const Node& root = *d.main().root();  // <MANIKIN_PARAMETER_MODEL>: the reader checked
   const int errors0 = diag.error_count();
-  auto err = [&](int line, std::string m) { diag.Error({path, line}, std::move(m)); };
+  const ErrorAt err = [&](int line, std::string m) { diag.Error({path, line}, std::move(m)); };
   if (root.Value("VERSION") != "1") {
     err(root.line, "VERSION '" + std::string(root.Value("VERSION")) + "' is not 1");
   }
@@ -248,24 +317,7 @@ std::optional<ParModel> ReadParModel(const std::string& path, Diagnostics& diag)
   for (const Node& n : root.children) {
     if (n.kind != NodeKind::kElement) continue;
     if (n.name == "DIMENSION") {
-      const std::string key(n.Value("KEY"));
-      const DimensionDef* def = FindDimension(key);
-      if (!def) {
-        err(n.line,
-            "DIMENSION KEY '" + key + "' is not one of the 35 dimensions (docs/anthropometry.md)");
-        continue;
-      }
-      const auto v = ParseNumber(Trim(n.Value("VALUE")));
-      const auto si = v ? ToSi(*v, Trim(n.Value("UNIT")), def->kind) : std::nullopt;
-      if (!v || !si || !(*si > 0)) {
-        err(n.line, "DIMENSION '" + key + "': VALUE '" + std::string(n.Value("VALUE")) +
-                        "' UNIT '" + std::string(n.Value("UNIT")) +
-                        "' is not a positive value in kg, g, lb, N, m, cm, mm or in");
-        continue;
-      }
-      if (par.reference.count(key)) err(n.line, "DIMENSION '" + key + "' is given twice");
-      par.reference[key] = *si;
-      par.reference_source[key] = std::string(n.Value("SOURCE"));
+      ReadDimension(n, par, err);
     } else if (n.name == "PART") {
       const std::string name(n.Value("NAME"));
       const int p = PartIndex(name);
@@ -333,43 +385,7 @@ std::optional<ParModel> ReadParModel(const std::string& path, Diagnostics& diag)
                          ") is missing: the reference anthropometry needs all 35");
     }
   }
-  for (const Node* n : measure_nodes) {
-    MeasureSpec m;
-    m.dimension = std::string(n->Value("DIMENSION"));
-    m.line = n->line;
-    m.type = std::string(n->Value("TYPE"));
-    m.posture = std::string(n->Value("POSTURE"));
-    m.top = Words(n->Value("TOP"));
-    m.bottom = Words(n->Value("BOTTOM"));
-    m.surfaces = Words(n->Value("SURFACES"));
-    if (!FindDimension(m.dimension))
-      err(n->line, "MEASURE DIMENSION '" + m.dimension + "' is not a dimension key");
-    const bool two = m.type == "HEIGHT" || m.type == "LENGTH_X";
-    const bool one = m.type == "BREADTH" || m.type == "DEPTH";
-    if (!two && !one && m.type != "MASS") {
-      err(n->line, "MEASURE TYPE '" + m.type + "' is not HEIGHT, LENGTH_X, BREADTH, DEPTH or MASS");
-    }
-    if (two && (m.top.empty() || m.bottom.empty()))
-      err(n->line, "MEASURE " + m.type + " needs TOP and BOTTOM surfaces");
-    if (one && m.surfaces.empty()) err(n->line, "MEASURE " + m.type + " needs SURFACES");
-    if (!m.posture.empty() &&
-        std::none_of(par.postures.begin(), par.postures.end(),
-                     [&](const PostureSpec& p) { return p.name == m.posture; })) {
-      err(n->line, "MEASURE POSTURE '" + m.posture + "' is not a POSTURE of this file");
-    }
-    for (const std::string& w : Words(n->Value("ADJUST"))) {
-      const size_t dot = w.find('.');
-      const int p = dot == std::string::npos ? -1 : PartIndex(w.substr(0, dot));
-      const std::string dir = dot == std::string::npos ? "" : w.substr(dot + 1);
-      const int k = dir == "depth" ? 0 : dir == "breadth" ? 1 : dir == "length" ? 2 : -1;
-      if (p < 0 || k < 0) {
-        err(n->line, "MEASURE ADJUST '" + w + "' is not PART.depth|breadth|length");
-        continue;
-      }
-      m.adjust.emplace_back(p, k);
-    }
-    par.measures.push_back(std::move(m));
-  }
+  for (const Node* n : measure_nodes) par.measures.push_back(ReadMeasure(*n, par, err));
   if (diag.error_count() > errors0) return std::nullopt;
   return par;
 }

@@ -257,44 +257,12 @@ class Scaler {
 
   // ---- elements
 
-  void Element(ElementIndex e) {
+  // The restraints and their components: characteristics and friction loads by the part of
+  // the joint or of the child frame. False for an element that is not one of them.
+  bool RestraintElement(ElementIndex e, Node& n) {
     const IndexedElement& ie = index_.at(e);
     const std::string& tag = ie.node->name;
-    handled_.clear();
-    Node& n = Mutable(e);
-    bool kept = false;
-    if (tag == "BODY.RIGID") {
-      Body(e);
-    } else if (tag == "CRDSYS_OBJECT_1.MB" || tag == "CRDSYS_OBJECT_2.MB" ||
-               tag == "POINT_OBJECT_1.MB" || tag == "POINT_OBJECT_2.MB") {
-      const int p = BodyPart(Ref(e, "BODY", kRefBody));
-      ScaleVector(e, "POS", LawOf(p).g);
-    } else if (tag == "SURFACE.ELLIPSOID") {
-      Ellipsoid(e);
-    } else if (tag == "SURFACE.PLANE") {
-      const int p = BodyPart(Ref(e, "BODY", kRefBody));
-      for (const char* a : {"POINT_1", "POINT_2", "POINT_3"}) ScaleVector(e, a, LawOf(p).g);
-      UseChar(e, n, "CHAR", false, p, kRefCharContact);
-    } else if (tag == "SURFACE.CYLINDER") {
-      Cylinder(e);
-    } else if (tag == "INITIAL.JOINT_POS") {
-      const ElementIndex j = Ref(e, "JOINT", kRefJoint);
-      const Law& l = LawOf(JointPart(j));
-      for (const char* a : {"D1", "D2", "D3"}) ScaleValue(e, n, a, {l.lambda});
-      for (const char* a : {"R1", "R2", "R3", "ORIENT", "Q1", "Q2", "Q3", "Q4", "Q5", "Q6", "Q7"})
-        handled_.insert(a);
-      for (const char* a : {"Q1", "Q2", "Q3"}) {
-        if (n.Has(a) && j != kNoElement && N(j).name.find("FREE") != std::string::npos) {
-          diag_.Error(Loc(e),
-                      index_.Describe(e) + " gives " + a +
-                          " of a free joint: write D1..D3 so that the scaler can scale them");
-        }
-      }
-    } else if (tag == "INITIAL.JOINT_VEL") {
-      const Law& l = LawOf(JointPart(Ref(e, "JOINT", kRefJoint)));
-      for (const char* a : {"V1", "V2", "V3"}) ScaleValue(e, n, a, {l.lambda / l.tau});
-      for (const char* a : {"V4", "V5", "V6"}) ScaleValue(e, n, a, {1 / l.tau});
-    } else if (tag == "RESTRAINT.JOINT") {
+    if (tag == "RESTRAINT.JOINT") {
       const ElementIndex j = Ref(e, "JOINT", kRefJoint);
       const int p = JointPart(j);
       const JointTypeInfo* jt = j == kNoElement ? nullptr : FindJointType(N(j).name);
@@ -339,6 +307,51 @@ class Scaler {
       UseChar(e, n, "BENDING_CHAR", true, p, kRefCharLoad);
       UseChar(e, n, "TORSION_CHAR", true, p, kRefCharLoad);
       UseFunc(e, n, "BENDING_TORQUE_FUNC", 1, 1, "");
+    } else {
+      return false;
+    }
+    return true;
+  }
+
+  void Element(ElementIndex e) {
+    const IndexedElement& ie = index_.at(e);
+    const std::string& tag = ie.node->name;
+    handled_.clear();
+    Node& n = Mutable(e);
+    bool kept = false;
+    if (tag == "BODY.RIGID") {
+      Body(e);
+    } else if (tag == "CRDSYS_OBJECT_1.MB" || tag == "CRDSYS_OBJECT_2.MB" ||
+               tag == "POINT_OBJECT_1.MB" || tag == "POINT_OBJECT_2.MB") {
+      const int p = BodyPart(Ref(e, "BODY", kRefBody));
+      ScaleVector(e, "POS", LawOf(p).g);
+    } else if (tag == "SURFACE.ELLIPSOID") {
+      Ellipsoid(e);
+    } else if (tag == "SURFACE.PLANE") {
+      const int p = BodyPart(Ref(e, "BODY", kRefBody));
+      for (const char* a : {"POINT_1", "POINT_2", "POINT_3"}) ScaleVector(e, a, LawOf(p).g);
+      UseChar(e, n, "CHAR", false, p, kRefCharContact);
+    } else if (tag == "SURFACE.CYLINDER") {
+      Cylinder(e);
+    } else if (tag == "INITIAL.JOINT_POS") {
+      const ElementIndex j = Ref(e, "JOINT", kRefJoint);
+      const Law& l = LawOf(JointPart(j));
+      for (const char* a : {"D1", "D2", "D3"}) ScaleValue(e, n, a, {l.lambda});
+      for (const char* a : {"R1", "R2", "R3", "ORIENT", "Q1", "Q2", "Q3", "Q4", "Q5", "Q6", "Q7"})
+        handled_.insert(a);
+      for (const char* a : {"Q1", "Q2", "Q3"}) {
+        if (n.Has(a) && j != kNoElement && N(j).name.find("FREE") != std::string::npos) {
+          diag_.Error(Loc(e),
+                      index_.Describe(e) + " gives " + a +
+                          " of a free joint: write D1..D3 so that the scaler can scale them");
+        }
+      }
+    } else if (tag == "INITIAL.JOINT_VEL") {
+      const Law& l = LawOf(JointPart(Ref(e, "JOINT", kRefJoint)));
+      for (const char* a : {"V1", "V2", "V3"}) ScaleValue(e, n, a, {l.lambda / l.tau});
+      for (const char* a : {"V4", "V5", "V6"}) ScaleValue(e, n, a, {1 / l.tau});
+    } else if (RestraintElement(e, n)) {
+      // scaled there
     } else if (tag == "CONTACT.MB_MB") {
       const int p = ContactPart(e);
       const Law& l = LawOf(p);
