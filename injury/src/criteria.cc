@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "manikin/core/assert.h"
 #include "manikin/core/output_file.h"
 
 namespace manikin::injury {
@@ -217,10 +218,11 @@ std::vector<std::vector<std::string>> CsvRows(const char* name, const char* csv,
     std::string cell;
     std::istringstream cells(line);
     while (std::getline(cells, cell, ',')) f.push_back(cell);
-    if (f.size() != fields) {
-      throw std::logic_error(std::string(name) + ": row '" + line + "' has " +
-                             std::to_string(f.size()) + " fields, not " + std::to_string(fields));
-    }
+    // The tables are embedded from injury/data when the library is built: a malformed row
+    // is a broken build, not user input.
+    MANIKIN_ASSERT(f.size() == fields, std::string(name) + ": row '" + line + "' has " +
+                                           std::to_string(f.size()) + " fields, not " +
+                                           std::to_string(fields));
     rows.push_back(std::move(f));
   }
   return rows;

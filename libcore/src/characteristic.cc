@@ -1,7 +1,8 @@
 #include "manikin/core/characteristic.h"
 
+#include "manikin/core/assert.h"
+
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -101,7 +102,8 @@ CharacteristicLoad Evaluate(const LoadCharacteristic& c, HysteresisState& state,
   // Validated once where the characteristic was made (the solver's compiler); checked
   // here only as an invariant of Debug builds. A non-finite deflection or rate gives a
   // non-finite load, which the caller detects (the solver stops the run and reports it).
-  assert(PlainlyValid(c) && "Evaluate(LoadCharacteristic): ValidateCharacteristic was not met");
+  MANIKIN_ASSERT(PlainlyValid(c),
+                 "Evaluate(LoadCharacteristic): ValidateCharacteristic was not met");
 
   // The state takes in the new deflection first.
   state.max_deflection = std::max(state.max_deflection, deflection);

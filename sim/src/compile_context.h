@@ -9,6 +9,7 @@
 #include <cmath>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -17,6 +18,7 @@
 #include <tuple>
 #include <vector>
 
+#include "manikin/core/assert.h"
 #include "manikin/core/check.h"
 #include "manikin/core/geometry.h"
 #include "manikin/core/number.h"
@@ -56,17 +58,16 @@ inline double Number(const DeckIndex& ix, ElementIndex e, std::string_view attr,
 
 // The schema's default of attribute `attr` of element e's kind, as a number. A schema row
 // without a numeric default is a broken invariant of the compiler (it asked for one), not
-// bad input: std::logic_error naming the element and attribute.
+// bad input: a MANIKIN_ASSERT naming the element and attribute (NaN where asserts are off,
+// which the run's blow-up check would stop; every compile test reaches every call).
 inline double SchemaDefault(const DeckIndex& ix, ElementIndex e, std::string_view attr) {
   const std::string& element = ix.at(e).node->name;
   const ElementSpec* spec = FindElementSpec(element);
   const AttributeSpec* a = spec ? FindAttributeSpec(*spec, attr) : nullptr;
   const std::optional<double> d = a ? ParseNumber(a->default_value) : std::nullopt;
-  if (!d) {
-    throw std::logic_error("SchemaDefault: the schema gives " + element + " " + std::string(attr) +
-                           " no numeric default (" __FILE__ ")");
-  }
-  return *d;
+  MANIKIN_ASSERT(d,
+                 "the schema gives " + element + " " + std::string(attr) + " no numeric default");
+  return d.value_or(std::numeric_limits<double>::quiet_NaN());
 }
 
 // The value of a numeric attribute, or the schema's default when it is absent (the one
