@@ -4,6 +4,7 @@
 // deliberate change to the drawing; look at it before committing).
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -86,7 +87,9 @@ TEST(GoldenTest, BeltIsDrawnAsALine) {
 
 TEST(GoldenTest, RenderFramesWritesFramesManifestAndOrderedPixels) {
   namespace fs = std::filesystem;
-  const std::string dir = ::testing::TempDir() + "/manikin_render_frames";
+  // A folder of its own: the suite runs in several checkouts at once on one machine.
+  const std::string dir =
+      ::testing::TempDir() + "/manikin_render_frames_" + std::to_string(::getpid());
   fs::remove_all(dir);
   const KinematicsFile f = EllipsoidOnPlane(6);
   RenderOptions o = Small();
