@@ -5,7 +5,7 @@
 #   make format-check  clang-format over the tracked C++ files, changing nothing
 #   make lint   clang-tidy (.clang-tidy) over the library and tool sources
 #   make bench  run the Google Benchmark programs
-#   make docs   regenerate docs/deck-reference.md from the schema table
+#   make docs   regenerate docs/deck-reference.md and models/joint_types.json from the tables
 
 JOBS  ?= 2
 
@@ -66,7 +66,8 @@ bench: build
 
 docs: build
 	@$(BUILD)/tools/manikin-deckref docs/deck-reference.md
-	@echo "docs/deck-reference.md regenerated"
+	@$(BUILD)/tools/manikin-deckref --joint-types models/joint_types.json
+	@echo "docs/deck-reference.md and models/joint_types.json regenerated"
 
 # The pedestrian settling workflow: settle on the ground, import the joint positions with
 # manikin-jntpos, run the impact from the settled posture (into build/demo/).
