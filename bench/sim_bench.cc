@@ -15,9 +15,9 @@
 
 #include "manikin/core/check.h"
 #include "manikin/core/deck_reader.h"
+#include "manikin/scale/scale.h"
 #include "manikin/sim/compile.h"
 #include "manikin/sim/run.h"
-#include "manikin/scale/scale.h"
 #include "manikin/sim/step.h"
 
 namespace {

@@ -406,16 +406,16 @@ void Compiler::RestraintOutputChannels(ElementIndex o, const AddChannel& add) {
         const char* unit = part == 0   ? (rot ? "rad" : "m")
                            : part == 1 ? (rot ? "rad/s" : "m/s")
                                        : (rot ? "N*m" : "N");
-        add(rot ? "rtt" : "rtf", {ChannelSource::kRestraint,
-                                  it->second,
-                                  static_cast<int>(k),
-                                  part,
-                                  {LastName(model_.restraint_path[it->second]),
-                                   dof + " " + kParts[part], unit, "NONE"},
-                                  0,
-                                  false,
-                                  false,
-                                  model_.restraint_path[it->second]});
+        add(rot ? "rtt" : "rtf",
+            {ChannelSource::kRestraint,
+             it->second,
+             static_cast<int>(k),
+             part,
+             {LastName(model_.restraint_path[it->second]), dof + " " + kParts[part], unit, "NONE"},
+             0,
+             false,
+             false,
+             model_.restraint_path[it->second]});
       }
     }
   }
