@@ -90,7 +90,8 @@ add_test(NAME model.pedestrian_family
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/models/pedestrian_family_test.sh
           $<TARGET_FILE:manikin-scale> $<TARGET_FILE:manikin-sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(model.pedestrian_family PROPERTIES LABELS "models;regression")
-# The settling workflow: settle, import, one impact step from the settled posture (about 4 s).
+# The settling workflow: settle, import, the whole impact from the settled posture, its values
+# pinned (tests/models/e_ped50el_pins.sh; about 10 s in Release on an idle machine).
 add_test(NAME model.e_ped50el.settling
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/models/settling_test.sh
           $<TARGET_FILE:manikin-sim> $<TARGET_FILE:manikin-jntpos> ${PROJECT_SOURCE_DIR})
