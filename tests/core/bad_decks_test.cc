@@ -15,33 +15,16 @@
 namespace manikin {
 namespace {
 
-std::string Relative(std::string s, const std::string& dir) {
-  for (size_t at; (at = s.find(dir)) != std::string::npos;) s.erase(at, dir.size());
-  return s;
-}
-
 TEST(BadDecksTest, EachDeckGivesExactlyItsExpectedDiagnostics) {
   const std::string dir = testing::SourceDir() + "/tests/data/bad-decks/";
-  std::vector<std::filesystem::path> decks;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (e.path().extension() == ".xml" && !name.ends_with("_inc.xml")) decks.push_back(e.path());
-  }
-  std::sort(decks.begin(), decks.end());
+  const std::vector<std::filesystem::path> decks = testing::CorpusDecks(dir);
   ASSERT_GE(decks.size(), 20u);
   for (const auto& deck : decks) {
     SCOPED_TRACE(deck.filename().string());
-    std::ifstream in(std::filesystem::path(deck).replace_extension(".expected"));
-    ASSERT_TRUE(in) << "missing .expected file";
-    std::vector<std::string> expected;
-    for (std::string line; std::getline(in, line);) {
-      if (!line.empty()) expected.push_back(line);
-    }
-    const Diagnostics d = CheckDeckFile(deck.string(), {});
-    std::vector<std::string> got;
-    for (const Diagnostic& x : d.items()) got.push_back(Relative(FormatDiagnostic(x), dir));
-    EXPECT_EQ(got, expected);
-    EXPECT_FALSE(expected.empty()) << "a bad deck must produce a diagnostic";
+    const std::optional<std::vector<std::string>> expected = testing::ExpectedLines(deck);
+    ASSERT_TRUE(expected) << "missing .expected file";
+    EXPECT_EQ(testing::FormattedRelative(CheckDeckFile(deck.string(), {}), dir), *expected);
+    EXPECT_FALSE(expected->empty()) << "a bad deck must produce a diagnostic";
   }
 }
 

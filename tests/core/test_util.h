@@ -2,8 +2,10 @@
 // Helpers shared by the core tests: decks written inline, checked, and their
 // diagnostics compared as text (`file:line: error: message`).
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +15,40 @@
 namespace manikin::testing {
 
 inline std::string SourceDir() { return MANIKIN_SOURCE_DIR; }
+
+// The decks of a corpus folder (tests/data/bad-decks, tests/data/compile-rejects): its .xml
+// files but the include files (*_inc.xml), sorted.
+inline std::vector<std::filesystem::path> CorpusDecks(const std::string& dir) {
+  std::vector<std::filesystem::path> decks;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() == ".xml" && !name.ends_with("_inc.xml")) decks.push_back(e.path());
+  }
+  std::sort(decks.begin(), decks.end());
+  return decks;
+}
+
+// The non-empty lines of the .expected file beside a corpus deck; nullopt when it has none.
+inline std::optional<std::vector<std::string>> ExpectedLines(const std::filesystem::path& deck) {
+  std::ifstream in(std::filesystem::path(deck).replace_extension(".expected"));
+  if (!in) return std::nullopt;
+  std::vector<std::string> expected;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty()) expected.push_back(line);
+  }
+  return expected;
+}
+
+// The diagnostics in compiler form, with the folder `dir` taken out of their paths.
+inline std::vector<std::string> FormattedRelative(const Diagnostics& d, const std::string& dir) {
+  std::vector<std::string> out;
+  for (const Diagnostic& x : d.items()) {
+    std::string s = FormatDiagnostic(x);
+    for (size_t at; (at = s.find(dir)) != std::string::npos;) s.erase(at, dir.size());
+    out.push_back(std::move(s));
+  }
+  return out;
+}
 
 // Diagnostics as formatted lines, sorted.
 inline std::vector<std::string> Lines(Diagnostics d) {
