@@ -5,6 +5,7 @@
 #   make format-check  clang-format over the tracked C++ files, changing nothing
 #   make lint   clang-tidy (.clang-tidy) over the library and tool sources
 #   make bench  run the Google Benchmark programs
+#   make bench-peers  Manikin against MuJoCo on e_ped50el (docs/performance.md)
 #   make docs   regenerate docs/deck-reference.md and models/joint_types.json from the tables
 
 JOBS  ?= 2
@@ -17,7 +18,7 @@ export CCACHE_NOHASHDIR := 1
 BUILD ?= build/release
 ASAN  ?= build/asan
 
-.PHONY: all deps build demo test test-fast test-sanitize format-check lint bench docs family settle clean
+.PHONY: all deps build demo test test-fast test-sanitize format-check lint bench bench-peers docs family settle clean
 
 all: build
 
@@ -63,6 +64,13 @@ lint: deps
 
 bench: build
 	@for b in $(BUILD)/bench/manikin_bench_*; do echo "== $$b"; $$b; done
+
+# Manikin against MuJoCo 2.2.2 on the car-pedestrian impact, interleaved, minimum of 3 rounds;
+# installs the peer's Debian packages if missing. PEERS: the peer's folder (to_mjcf.py,
+# mjbench.c), not part of this repository.
+PEERS ?= ../shared/bench/peers/ped50el
+bench-peers: build
+	@tools/bench-peers.sh $(BUILD) $(PEERS) 3
 
 docs: build
 	@$(BUILD)/tools/manikin-deckref docs/deck-reference.md

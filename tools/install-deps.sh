@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages Manikin needs to build and test, and only those that are
 # missing. Idempotent: a second run installs nothing. Uses sudo when not run as root.
+#   install-deps.sh           what the build, the tests and the demo need
+#   install-deps.sh --peers   also the peer of make bench-peers (MuJoCo 2.2.2) and GNU time
 set -euo pipefail
 
 packages=(
@@ -10,6 +12,9 @@ packages=(
   libpng-dev libosmesa6-dev libassimp-dev libcgal-dev
   python3
 )
+if [ "${1:-}" = "--peers" ]; then
+  packages+=(libmujoco-dev libmujoco-samples time)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
