@@ -289,6 +289,41 @@ void BM_RunPedestrianExample(benchmark::State& st) {
 }
 BENCHMARK(BM_RunPedestrianExample)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+// Issue 15: what INT_MTH="RUNGE_KUTTA" costs against EULER on e_ped50el, as Euler steps per
+// step (goal <= 4.2: four evaluations of the dynamics, and little around them). Each
+// iteration runs the first 20 ms with one method and then with the other (interleaved, so
+// that the machine's drift reaches both alike), through RunSimulation with every output.
+void BM_RungeKuttaCost(benchmark::State& st) {
+  Diagnostics diag;
+  static const std::optional<sim::Model> euler =
+      sim::CompileDeckFile(std::string(MANIKIN_SOURCE_DIR) + "/models/e_ped50el.xml", {}, diag);
+  if (!euler) {
+    st.SkipWithError("models/e_ped50el.xml does not compile");
+    return;
+  }
+  sim::Model rk4 = *euler;
+  rk4.runge_kutta = true;
+  const std::string dir = std::filesystem::temp_directory_path() / "manikin_bench_rk4";
+  sim::RunOptions opt;
+  opt.run_dir = dir;
+  opt.end_time = 0.02;
+  double us[2] = {0.0, 0.0};
+  for (auto _ : st) {
+    for (int k = 0; k < 2; ++k) {
+      std::ostringstream log;
+      const sim::RunSummary sum = sim::RunSimulation(k == 0 ? *euler : rk4, opt, log);
+      if (!sum.completed) st.SkipWithError(sum.stop_reason.c_str());
+      us[k] += sum.us_per_step;
+    }
+  }
+  std::filesystem::remove_all(dir);
+  const double n = static_cast<double>(std::max<benchmark::IterationCount>(st.iterations(), 1));
+  st.counters["euler_us_per_step"] = us[0] / n;
+  st.counters["rk4_us_per_step"] = us[1] / n;
+  st.counters["rk4_in_euler_steps"] = us[1] / us[0];
+}
+BENCHMARK(BM_RungeKuttaCost)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 // Issue 7: manikin-scale's work for one family member (the small female of Table 5.1):
 // read the .par and the target, scale every number of the pedestrian, place it on the
 // ground, measure it, and fit the four measured dimensions (5 secant steps, each a full
