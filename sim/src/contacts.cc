@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "manikin/sim/forces.h"
 
@@ -69,27 +70,185 @@ AlignedBox Box(const Surface& s, const PlacedSurface& p, double boundary_width) 
   return {};
 }
 
+// Conservative advancement (docs/theory/contacts.md, "Skipping separated pairs"): a pair
+// measured apart by a gap g is not tested again until the bounds of its two surfaces' travel
+// have grown by kSkipFraction g - kSkipSlack. The slack covers the round-off of the
+// coordinates (1e-16 m a step against 1e-9 m); the fraction keeps a tenth of g in reserve.
+constexpr double kSkipFraction = 0.9;
+constexpr double kSkipSlack = 1e-9;  // [m]
+
 void BuildCache(const Model& m, ContactCache& c) {
-  c.warm.assign(m.contact_pairs.size(), EllipsoidPairCache{});
-  c.pairs_of.assign(m.surfaces.size(), {});
-  c.last_checked.assign(m.contact_pairs.size(), -1);
-  c.boxes.assign(m.surfaces.size(), AlignedBox{});
-  for (size_t i = 0; i < m.contact_pairs.size(); ++i) {
+  const size_t npairs = m.contact_pairs.size(), nsurf = m.surfaces.size();
+  c.warm.assign(npairs, EllipsoidPairCache{});
+  c.pairs_of.assign(nsurf, {});
+  c.boxes.assign(nsurf, AlignedBox{});
+  for (size_t i = 0; i < npairs; ++i) {
     c.pairs_of[m.contact_pairs[i].surface_a].push_back(static_cast<int>(i));
     c.pairs_of[m.contact_pairs[i].surface_b].push_back(static_cast<int>(i));
   }
   c.surfaces.clear();
-  // Room for every pair, so that a step never grows the candidate list (no allocation).
-  c.candidates.reserve(m.contact_pairs.size());
-  c.boundary_width.assign(m.surfaces.size(), 0.0);
-  for (size_t s = 0; s < m.surfaces.size(); ++s) {
-    if (!c.pairs_of[s].empty()) c.surfaces.push_back(static_cast<int>(s));
+  c.links.clear();
+  // Room for every pair, so that a step never grows a pair list (no allocation).
+  c.due.reserve(npairs);
+  c.candidates.reserve(npairs);
+  c.powered.reserve(npairs);
+  c.boundary_width.assign(nsurf, 0.0);
+  c.bounding_radius.assign(nsurf, 0.0);
+  c.reach.assign(nsurf, 0.0);
+  c.travel.assign(nsurf, 0.0);
+  c.placed_stamp.assign(nsurf, -1);
+  c.due_travel.assign(npairs, -INFINITY);
+  c.touched_stamp.assign(npairs, -1);
+  c.X_prev.assign(m.nlink(), SpatialTransform{});
+  c.moved_origin.assign(m.nlink(), 0.0);
+  c.moved_turn.assign(m.nlink(), 0.0);
+  c.have_prev = false;
+  std::vector<char> link_used(m.nlink(), 0);
+  for (size_t s = 0; s < nsurf; ++s) {
+    if (c.pairs_of[s].empty()) continue;
+    c.surfaces.push_back(static_cast<int>(s));
+    const Surface& sf = m.surfaces[s];
     // The widest plane boundary of the contacts the surface is in.
     for (int p : c.pairs_of[s]) {
       c.boundary_width[s] =
           std::max(c.boundary_width[s], m.contacts[m.contact_pairs[p].contact].boundary_width);
     }
+    // How far the surface reaches from its link's origin, for the bound of its travel.
+    if (sf.kind == SurfaceKind::kEllipsoid) {
+      c.bounding_radius[s] = CalcEllipsoidBoundingRadius(
+          {Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), sf.semi_axes, sf.degree});
+    } else if (sf.kind == SurfaceKind::kCylinder) {
+      c.bounding_radius[s] = std::hypot(sf.radius, 0.5 * sf.length);
+    }
+    if (sf.frame.link == kWorld) continue;
+    c.reach[s] =
+        sf.kind == SurfaceKind::kPlane ? INFINITY : sf.frame.p_LoFo_L.norm() + c.bounding_radius[s];
+    if (!link_used[sf.frame.link]) c.links.push_back(sf.frame.link);
+    link_used[sf.frame.link] = 1;
   }
+  c.correct_pairs.clear();
+  for (const ContactPair& cp : m.contact_pairs) {
+    if (m.contacts[cp.contact].correct_initial) {
+      c.correct_pairs.push_back(static_cast<int>(&cp - m.contact_pairs.data()));
+    }
+  }
+}
+
+// Adds to each surface's travel a bound of how far any of its points moved since the last
+// evaluation: a point p = o + R y (link origin o, rotation R, |y| <= reach) moved by at most
+// |o - o'| + |R - R'| reach, where for two rotations |R - R'| (spectral) = 2 sin(theta / 2)
+// = |R - R'|_F / sqrt(2). The bound rests on the poses alone, so it holds for any integrator,
+// step size, restart or switch of the state between two evaluations.
+void UpdateTravel(const Model& m, const Kinematics& kin, ContactCache& c) {
+  for (int l : c.links) {
+    const SpatialTransform& X = kin.X_link_world[l];
+    SpatialTransform& P = c.X_prev[l];
+    c.moved_origin[l] = c.have_prev ? (X.r - P.r).norm() : 0.0;
+    c.moved_turn[l] = c.have_prev ? (X.E - P.E).norm() / std::numbers::sqrt2 : 0.0;
+    P = X;
+  }
+  c.have_prev = true;
+  for (int sf : c.surfaces) {
+    const LinkIndex l = m.surfaces[sf].frame.link;
+    if (l == kWorld) continue;
+    const double turn = c.moved_turn[l];
+    c.travel[sf] += c.moved_origin[l] + (turn > 0.0 ? turn * c.reach[sf] : 0.0);
+  }
+}
+
+// The pair is due again once its surfaces could have closed kSkipFraction of `gap`.
+void ScheduleNextTest(const ContactPair& cp, double gap, ContactCache& c, int p) {
+  const double allowed = std::max(0.0, kSkipFraction * gap - kSkipSlack);  // NaN -> 0
+  c.due_travel[p] = c.travel[cp.surface_a] + c.travel[cp.surface_b] + allowed;
+}
+
+// The separation of two boxes (> 0 on an axis where they are apart): a lower bound of the
+// distance between what they hold.
+double BoxGap(const AlignedBox& a, const AlignedBox& b) {
+  return std::max((a.min - b.max).cwiseMax(b.min - a.max).maxCoeff(), 0.0);
+}
+
+// A lower bound of the distance between the two surfaces of a pair that does not touch (0
+// where none is known), from its query: for ellipsoid pairs the gap between the two
+// projections onto the query's normal (the widths of any separating slab are lower bounds);
+// for planes the height of the ellipsoid over the plane; for cylinders the gap between the
+// bounding spheres.
+double QueryGap(const ContactCache& c, const ContactPair& cp, const Surface& sb,
+                const ContactGeometry& g) {
+  const PlacedSurface& a = c.placed[cp.surface_a];
+  const PlacedSurface& b = c.placed[cp.surface_b];
+  switch (sb.kind) {
+    case SurfaceKind::kEllipsoid: {
+      const Eigen::Vector3d& u = g.normal;
+      if (!(std::abs(u.squaredNorm() - 1.0) < 1e-12)) return 0.0;
+      return u.dot(b.ellipsoid.center - a.ellipsoid.center) -
+             CalcEllipsoidSupportValue(a.ellipsoid, u) - CalcEllipsoidSupportValue(b.ellipsoid, -u);
+    }
+    case SurfaceKind::kPlane:
+      return -(g.point_a - g.point_b).dot(g.normal);  // minus the depth below the plane
+    case SurfaceKind::kCylinder:
+      return (b.cylinder.center - a.ellipsoid.center).norm() - c.bounding_radius[cp.surface_a] -
+             c.bounding_radius[cp.surface_b];
+  }
+  return 0.0;
+}
+
+// The pairs to test in this evaluation, in pair order, and their surfaces placed in the
+// reference space with their boxes; pairs whose boxes are apart are scheduled by the gap
+// between the boxes and start cold when they come back.
+void SelectCandidates(const Model& m, const Kinematics& kin, ContactCache& c) {
+  const int stamp = c.stamp;
+  c.due.clear();
+  for (size_t p = 0; p < m.contact_pairs.size(); ++p) {
+    const ContactPair& cp = m.contact_pairs[p];
+    if (c.skip_separated && c.travel[cp.surface_a] + c.travel[cp.surface_b] < c.due_travel[p])
+      continue;
+    c.due.push_back(static_cast<int>(p));
+    c.placed_stamp[cp.surface_a] = stamp;
+    c.placed_stamp[cp.surface_b] = stamp;
+  }
+  for (int sf : c.surfaces) {
+    if (c.placed_stamp[sf] != stamp) continue;
+    c.placed[sf] = Place(kin, m.surfaces[sf]);
+    c.boxes[sf] = Box(m.surfaces[sf], c.placed[sf], c.boundary_width[sf]);
+  }
+  c.candidates.clear();
+  for (int p : c.due) {
+    const ContactPair& cp = m.contact_pairs[p];
+    const AlignedBox& ba = c.boxes[cp.surface_a];
+    const AlignedBox& bb = c.boxes[cp.surface_b];
+    if (ba.Overlaps(bb)) {
+      c.candidates.push_back(p);
+      continue;
+    }
+    c.warm[p].valid = false;
+    double gap = BoxGap(ba, bb);
+    if (m.surfaces[cp.surface_b].kind != SurfaceKind::kPlane) {
+      const Eigen::Vector3d& ca = c.placed[cp.surface_a].ellipsoid.center;
+      const Eigen::Vector3d& cb = m.surfaces[cp.surface_b].kind == SurfaceKind::kCylinder
+                                      ? c.placed[cp.surface_b].cylinder.center
+                                      : c.placed[cp.surface_b].ellipsoid.center;
+      gap = std::max(gap, (cb - ca).norm() - c.bounding_radius[cp.surface_a] -
+                              c.bounding_radius[cp.surface_b]);
+    }
+    ScheduleNextTest(cp, gap, c, p);
+  }
+}
+
+// The geometry query of a candidate pair.
+ContactGeometry QueryPair(const Model& m, ContactCache& c, int p) {
+  const ContactPair& cp = m.contact_pairs[p];
+  const PlacedSurface& a = c.placed[cp.surface_a];
+  const PlacedSurface& b = c.placed[cp.surface_b];
+  switch (m.surfaces[cp.surface_b].kind) {
+    case SurfaceKind::kEllipsoid:
+      return CalcEllipsoidEllipsoidContact(a.ellipsoid, b.ellipsoid, &c.warm[p]);
+    case SurfaceKind::kPlane:
+      return CalcEllipsoidPlaneContact(a.ellipsoid, b.plane, m.contacts[cp.contact].boundary_width);
+    case SurfaceKind::kCylinder:
+      return CalcEllipsoidCylinderContact(a.ellipsoid, b.cylinder);
+  }
+  return {};
 }
 
 }  // namespace
@@ -114,50 +273,32 @@ void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, Ele
   if (m.contact_pairs.empty()) return;
   if (cache.warm.size() != m.contact_pairs.size()) BuildCache(m, cache);
 
-  // Broad phase: the boxes of every surface in a pair, then every pair's two boxes tested
-  // (a few ns a pair, in pair order so that the sums are bit-identical). A sweep and prune
-  // cost more in sorting and list searches than it saved at the pedestrian's 452 pairs.
-  std::vector<PlacedSurface>& placed = cache.placed;
-  placed.resize(m.surfaces.size());
-  for (int sf : cache.surfaces) {
-    placed[sf] = Place(kin, m.surfaces[sf]);
-    cache.boxes[sf] = Box(m.surfaces[sf], placed[sf], cache.boundary_width[sf]);
-  }
+  // Broad phase: the pairs due (all without skipping), the boxes of their surfaces, then
+  // each due pair's two boxes tested (a few ns a pair, in pair order so that the sums are
+  // bit-identical). A sweep and prune cost more in sorting and list searches than it saved
+  // at the pedestrian's 452 pairs.
+  cache.placed.resize(m.surfaces.size());
   ++cache.stamp;
-  std::vector<int>& candidates = cache.candidates;
-  candidates.clear();
-  for (size_t p = 0; p < m.contact_pairs.size(); ++p) {
-    const ContactPair& cp = m.contact_pairs[p];
-    if (cache.boxes[cp.surface_a].Overlaps(cache.boxes[cp.surface_b])) {
-      cache.last_checked[p] = cache.stamp;
-      candidates.push_back(static_cast<int>(p));
-    }
+  if (cache.skip_separated) {
+    UpdateTravel(m, kin, cache);
+  } else {
+    cache.have_prev = false;  // switched on again, the travel starts anew
+    std::fill(cache.due_travel.begin(), cache.due_travel.end(), -INFINITY);
   }
-  std::vector<char>& touched = cache.touched;
-  touched.assign(m.contact_pairs.size(), 0);
+  SelectCandidates(m, kin, cache);
 
-  for (int p : candidates) {
+  for (int p : cache.candidates) {
     const ContactPair& cp = m.contact_pairs[p];
     const Contact& ct = m.contacts[cp.contact];
     const Surface& sa = m.surfaces[cp.surface_a];
     const Surface& sb = m.surfaces[cp.surface_b];
-    ContactGeometry g;
-    switch (sb.kind) {
-      case SurfaceKind::kEllipsoid:
-        g = CalcEllipsoidEllipsoidContact(placed[cp.surface_a].ellipsoid,
-                                          placed[cp.surface_b].ellipsoid, &cache.warm[p]);
-        break;
-      case SurfaceKind::kPlane:
-        g = CalcEllipsoidPlaneContact(placed[cp.surface_a].ellipsoid, placed[cp.surface_b].plane,
-                                      ct.boundary_width);
-        break;
-      case SurfaceKind::kCylinder:
-        g = CalcEllipsoidCylinderContact(placed[cp.surface_a].ellipsoid,
-                                         placed[cp.surface_b].cylinder);
-        break;
+    const ContactGeometry g = QueryPair(m, cache, p);
+    if (!g.touching) {
+      if (cache.skip_separated) ScheduleNextTest(cp, QueryGap(cache, cp, sb, g), cache, p);
+      continue;
     }
-    if (!g.touching) continue;
-    touched[p] = 1;
+    cache.touched_stamp[p] = cache.stamp;
+    cache.due_travel[p] = -INFINITY;  // a touching pair is tested again in the next evaluation
     double pen = g.penetration;
     if (ct.correct_initial) {
       double& off = loads.contact_offset[p];
@@ -203,11 +344,10 @@ void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, Ele
     loads.contact_force[cp.contact] += cp.a_is_master ? F_B : Eigen::Vector3d(-F_B);
     loads.contact_penetration[cp.contact] = std::max(loads.contact_penetration[cp.contact], pen);
   }
-  for (size_t p = 0; p < m.contact_pairs.size(); ++p) {
-    // Pairs apart: INITIAL_TYPE="CORRECT" forgets what was there at the start.
-    if (!touched[p] && !std::isnan(loads.contact_offset[p])) loads.contact_offset[p] = 0.0;
-    // A pair the broad phase dropped starts cold when it comes back.
-    if (cache.last_checked[p] != cache.stamp) cache.warm[p].valid = false;
+  // Pairs apart: INITIAL_TYPE="CORRECT" forgets what was there at the start.
+  for (int p : cache.correct_pairs) {
+    double& off = loads.contact_offset[p];
+    if (cache.touched_stamp[p] != cache.stamp && !std::isnan(off)) off = 0.0;
   }
 }
 

@@ -352,5 +352,111 @@ TEST(ContactTest, PairDistancesMatchClosedForms) {
   EXPECT_NEAR(d[3].fraction, 15.0, 1e-12);
 }
 
+// ------------------------------------------------------------ Skipping separated pairs
+
+// The largest difference of the contact loads of two evaluations, relative to the largest
+// force (1 N at least).
+double ContactLoadDifference(const ElementLoads& a, const ElementLoads& b) {
+  double scale = 1.0, diff = 0.0;
+  for (size_t c = 0; c < a.contact_force.size(); ++c) {
+    scale = std::max({scale, a.contact_force[c].norm(), b.contact_force[c].norm()});
+    diff = std::max(diff, (a.contact_force[c] - b.contact_force[c]).norm());
+  }
+  return diff / scale;
+}
+
+// The pedestrian example's first 8 ms (standing on the ground, the bumper reaching the legs
+// at about 2 ms, arms beside the torso) with and without skipping separated pairs: the
+// same pairs touch in every step and the forces agree to the Newton tolerance, while the
+// skipping tests less than a third of the pairs.
+TEST(ContactSkipTest, SkippingSeparatedPairsGivesTheSameLoads) {
+  Diagnostics diag;
+  const std::optional<Model> m =
+      CompileDeckFile(std::string(MANIKIN_SOURCE_DIR) + "/models/e_ped50el.xml", {}, diag);
+  ASSERT_TRUE(m.has_value()) << Lines(diag);
+  State s_on = MakeInitialState(*m), s_off = s_on;
+  Data d_on, d_off;
+  d_off.contact_cache.skip_separated = false;
+  double worst = 0.0;
+  long tested = 0, active = 0;
+  const int steps = 800;
+  for (int i = 0; i < steps; ++i) {
+    ASSERT_EQ(Step(*m, s_on, d_on), "");
+    ASSERT_EQ(Step(*m, s_off, d_off), "");
+    ASSERT_EQ(d_on.loads.active_pairs, d_off.loads.active_pairs) << "step " << i;
+    worst = std::max(worst, ContactLoadDifference(d_on.loads, d_off.loads));
+    tested += static_cast<long>(d_on.contact_cache.due.size());
+    active += d_on.loads.active_pairs;
+    ASSERT_EQ(d_off.contact_cache.due.size(), m->contact_pairs.size());
+  }
+  EXPECT_LT(worst, 1e-9);
+  for (int k = 0; k < m->nq; ++k) EXPECT_NEAR(s_on.q[k], s_off.q[k], 1e-12) << "q " << k;
+  EXPECT_GT(active, steps * 5);  // contact-rich: the feet, the bumper, the arms
+  EXPECT_LT(tested, steps * static_cast<long>(m->contact_pairs.size()) / 3);
+}
+
+// Two balls 0.1 m apart, one of them at 300 m/s (3 mm a step of 1e-5 s): the skipping never
+// steps over the first touch, which comes in the same step as without it, with the same
+// force; and a ball moved into the other between two evaluations at the same time (a
+// state set by hand) is found at once, because the bound rests on the poses.
+std::string FlyingBallDeck() {
+  return R"(<MADYMO>
+<CONTROL_ANALYSIS.TIME TIME_END="1" TIME_STEP="1e-5"/>
+<SYSTEM.MODEL NAME="S">
+<BODY.RIGID NAME="Big" MASS="1" INERTIA="0.01 0.01 0.01 0 0 0"/>
+<BODY.RIGID NAME="Small" MASS="1" INERTIA="0.01 0.01 0.01 0 0 0"/>
+<JOINT.BRAC NAME="Big_jnt"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="Big"/></JOINT.BRAC>
+<JOINT.FREE NAME="Small_jnt"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="Small"/></JOINT.FREE>
+<INITIAL.JOINT_POS JOINT="Small_jnt" D1="0.25" D2="0.01"/>
+<INITIAL.JOINT_VEL JOINT="Small_jnt" V1="-300" V6="50"/>
+<SURFACE.ELLIPSOID NAME="Big_ell" SEMI_AXIS="0.1 0.1 0.1" CHAR="Soft"><CRDSYS_OBJECT_1.MB BODY="Big"/></SURFACE.ELLIPSOID>
+<SURFACE.ELLIPSOID NAME="Small_ell" SEMI_AXIS="0.05 0.04 0.03" CHAR="Soft"><CRDSYS_OBJECT_1.MB BODY="Small"/></SURFACE.ELLIPSOID>
+<CHARACTERISTIC.CONTACT NAME="Soft" LOAD_FUNC="k_fun"/>
+)" + Linear("k_fun", 1e6) +
+         R"(</SYSTEM.MODEL>
+<CONTACT.MB_MB NAME="Hit" MASTER_SURFACE="/S/Big_ell" SLAVE_SURFACE="/S/Small_ell">
+  <CONTACT_FORCE.CHAR CONTACT_TYPE="MASTER"/>
+</CONTACT.MB_MB>
+</MADYMO>
+)";
+}
+
+TEST(ContactSkipTest, AFastPairIsNotSteppedThrough) {
+  const auto c = CompileText(FlyingBallDeck());
+  ASSERT_TRUE(c.model) << Lines(c.diag);
+  State s_on = MakeInitialState(*c.model), s_off = s_on;
+  Data d_on, d_off;
+  d_off.contact_cache.skip_separated = false;
+  int first_on = -1, first_off = -1, skipped = 0;
+  for (int i = 0; i < 40; ++i) {
+    ASSERT_EQ(Step(*c.model, s_on, d_on), "");
+    ASSERT_EQ(Step(*c.model, s_off, d_off), "");
+    if (d_on.contact_cache.due.empty()) ++skipped;
+    if (first_on < 0 && d_on.loads.active_pairs > 0) first_on = i;
+    if (first_off < 0 && d_off.loads.active_pairs > 0) first_off = i;
+    EXPECT_LT(ContactLoadDifference(d_on.loads, d_off.loads), 1e-9) << "step " << i;
+  }
+  // 0.1 m at 3 mm a step: the touch comes in step 32 or so, after steps that were skipped.
+  EXPECT_GT(first_off, 20);
+  EXPECT_EQ(first_on, first_off);
+  EXPECT_GT(skipped, 5);
+}
+
+TEST(ContactSkipTest, AStateSetByHandIsTestedAtOnce) {
+  const auto c = CompileText(FlyingBallDeck());
+  ASSERT_TRUE(c.model) << Lines(c.diag);
+  State s = MakeInitialState(*c.model);
+  s.v.setZero();
+  Data d;
+  CalcDynamics(*c.model, s, d);
+  CalcDynamics(*c.model, s, d);
+  EXPECT_TRUE(d.contact_cache.due.empty());  // 0.1 m apart and still: skipped
+  s.q[0] = 0.149;                            // 1 mm into the big ball along x, at the same time
+  s.q[1] = 0.0;
+  CalcDynamics(*c.model, s, d);
+  EXPECT_EQ(d.loads.active_pairs, 1);
+  EXPECT_NEAR(d.loads.contact_penetration[0], 1e-3, 1e-9);
+}
+
 }  // namespace
 }  // namespace manikin::sim

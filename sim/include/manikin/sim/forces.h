@@ -70,19 +70,42 @@ struct PlacedSurface {
   Cylinder cylinder;
 };
 
-// Contact workspace kept from step to step: warm starts and the broad-phase structures.
+// Contact workspace kept from step to step: warm starts, the broad-phase structures and the
+// conservative advancement of separated pairs (docs/theory/contacts.md, "Skipping separated
+// pairs").
 struct ContactCache {
+  // Off: every pair is tested in every evaluation (the reference the skipping is tested
+  // against); on, a pair known to be apart by a gap is not tested again until its two
+  // surfaces could have moved by that gap, which gives the same loads.
+  bool skip_separated = true;
   std::vector<EllipsoidPairCache> warm;    // (npairs)
   std::vector<std::vector<int>> pairs_of;  // surface -> pairs it is side A or B of
   std::vector<int> surfaces;               // surfaces in any pair
-  std::vector<AlignedBox> boxes;           // (nsurface) this evaluation
+  std::vector<AlignedBox> boxes;           // (nsurface) of the last evaluation that placed it
   std::vector<double> boundary_width;      // [m] (nsurface) widest plane boundary
-  std::vector<int> last_checked;           // (npairs) evaluation stamp
+  std::vector<double> bounding_radius;     // [m] (nsurface) about the centre (planes: 0)
+  // [m] (nsurface) the farthest point of the surface from its link's origin (infinite for a
+  // plane on a body; 0 for the reference space, which does not move).
+  std::vector<double> reach;
+  // [m] (nsurface) a bound of how far any point of the surface has moved, summed over the
+  // evaluations since the cache was built (infinite once a plane on a body turned).
+  std::vector<double> travel;
+  // [m] (npairs) the pair is tested again once travel[a] + travel[b] reaches this.
+  std::vector<double> due_travel;
+  std::vector<int> links;                // links carrying a surface of a pair
+  std::vector<SpatialTransform> X_prev;  // (nlink) link poses of the last evaluation
+  std::vector<double> moved_origin;      // [m] (nlink) this evaluation's origin displacement
+  std::vector<double> moved_turn;        // [-] (nlink) |R - R_prev| (spectral norm)
+  bool have_prev = false;                // X_prev holds an evaluation
+  std::vector<int> placed_stamp;         // (nsurface) stamp of the evaluation that placed it
+  std::vector<int> touched_stamp;        // (npairs) stamp of the last evaluation it touched in
+  std::vector<int> correct_pairs;        // pairs of INITIAL_TYPE="CORRECT" contacts
   int stamp = 0;
   // Reused buffers of one evaluation (no allocation per step).
   std::vector<PlacedSurface> placed;
-  std::vector<int> candidates;
-  std::vector<char> touched;
+  std::vector<int> due;         // pairs tested in this evaluation
+  std::vector<int> candidates;  // of those, the pairs whose boxes overlap
+  std::vector<int> powered;     // pairs whose contact_pair_power is non-zero
 };
 
 // Adds the loads of every restraint at `state` to `loads` (f_ext, tau), evaluating the
