@@ -114,40 +114,52 @@ bool EvalPair(const Body& A, const Body& B, const SurfacePoint& sa, const Surfac
   return std::isfinite(st->r_norm);
 }
 
-// dp (world) of the surface point for a tangential displacement t followed by the radial
-// projection: the oblique projection Q t = t - (p - c) (g . t) / (g . (p - c)); and the
-// change of the unit normal dN = (I - N N^T) H dp / |g|.
-void PointDerivatives(const Body& b, const Vector3d& p, const Vector3d& g, double gn,
-                      const Vector3d& N, const SurfacePoint& sp, const Vector3d& t, Vector3d* dp,
-                      Vector3d* dN) {
-  const Vector3d rv = p - b.c;
-  *dp = t - rv * (g.dot(t) / g.dot(rv));
-  const Vector3d Hdp = b.R * sp.h.cwiseProduct(b.R.transpose() * *dp);
-  *dN = (Hdp - N * N.dot(Hdp)) / gn;
+// The tangent basis (t1, t2) of a pair state in one body's local coordinates, R^T t_i.
+struct LocalTangents {
+  std::array<Vector3d, 2> t;
+};
+
+LocalTangents ToLocal(const Body& b, const PairState& st) {
+  const Matrix3d Rt = b.R.transpose();
+  return {{Rt * st.t1, Rt * st.t2}};
+}
+
+// dp of the surface point for a tangential displacement t followed by the radial
+// projection: the oblique projection Q t = t - y (g . t) / (g . y); and the change of the
+// unit normal dN = (I - N N^T) H dp / |g|. All in the body's local coordinates (y, g, H of
+// the surface point, t local), where H is diagonal; the Jacobian needs only dot products of
+// these with the local tangents, which a rotation leaves unchanged.
+void PointDerivatives(const SurfacePoint& sp, double gn, const LocalTangents& tl,
+                      std::array<Vector3d, 2>* dp, std::array<Vector3d, 2>* dN) {
+  const double inv_gy = 1.0 / sp.g.dot(sp.y);
+  const Vector3d N = sp.g / gn;
+  for (int j = 0; j < 2; ++j) {
+    (*dp)[j] = tl.t[j] - sp.y * (sp.g.dot(tl.t[j]) * inv_gy);
+    const Vector3d Hdp = sp.h.cwiseProduct((*dp)[j]);
+    (*dN)[j] = (Hdp - N * N.dot(Hdp)) / gn;
+  }
 }
 
 // The Jacobian of r with respect to the tangential displacements (delta_a, delta_b) of the
 // two points in the basis (t1, t2). The basis turns with u: d t_i = -u (t_i . du), which
 // adds the terms with alpha = u . (N_a + N_b) and beta = u . (p_b - p_a); its rotation about
 // u is left out (it vanishes with the residual, so convergence stays quadratic).
-Matrix4d PairJacobian(const Body& A, const Body& B, const PairState& st, double L) {
-  const std::array<Vector3d, 2> T = {st.t1, st.t2};
+Matrix4d PairJacobian(const PairState& st, const LocalTangents& ta, const LocalTangents& tb,
+                      double L) {
   std::array<Vector3d, 2> dpa, dNa, dpb, dNb;
-  for (int j = 0; j < 2; ++j) {
-    PointDerivatives(A, st.pa, st.ga, st.gna, st.Na, st.sa, T[j], &dpa[j], &dNa[j]);
-    PointDerivatives(B, st.pb, st.gb, st.gnb, st.Nb, st.sb, T[j], &dpb[j], &dNb[j]);
-  }
+  PointDerivatives(st.sa, st.gna, ta, &dpa, &dNa);
+  PointDerivatives(st.sb, st.gnb, tb, &dpb, &dNb);
   const double im = 1.0 / st.m_norm;
   const double alpha = st.u.dot(st.Na + st.Nb) * im;
   const double beta = st.u.dot(st.pb - st.pa) * im;
   Matrix4d J;
   for (int i = 0; i < 2; ++i) {
     for (int j = 0; j < 2; ++j) {
-      const double tNa = T[i].dot(dNa[j]), tNb = T[i].dot(dNb[j]);
+      const double tNa = ta.t[i].dot(dNa[j]), tNb = tb.t[i].dot(dNb[j]);
       J(i, j) = L * (1.0 - alpha) * tNa;
       J(i, 2 + j) = L * (1.0 + alpha) * tNb;
-      J(2 + i, j) = -T[i].dot(dpa[j]) - beta * tNa;
-      J(2 + i, 2 + j) = T[i].dot(dpb[j]) + beta * tNb;
+      J(2 + i, j) = -ta.t[i].dot(dpa[j]) - beta * tNa;
+      J(2 + i, 2 + j) = tb.t[i].dot(dpb[j]) + beta * tNb;
     }
   }
   return J;
@@ -239,7 +251,8 @@ NewtonResult SolveCommonNormal(const Body& A, const Body& B, const Vector3d& ya,
   for (int k = 0; k < max_iterations; ++k) {
     res.iterations = k + 1;
     const PairState& st = res.st;
-    const Matrix4d J = PairJacobian(A, B, st, L);
+    const LocalTangents ta = ToLocal(A, st), tb = ToLocal(B, st);
+    const Matrix4d J = PairJacobian(st, ta, tb, L);
     Vector4d delta = Solve4(J, -st.r);
     if (!delta.allFinite()) {
       // Singular Jacobian (flat against flat): a damped least-squares step.
@@ -248,16 +261,17 @@ NewtonResult SolveCommonNormal(const Body& A, const Body& B, const Vector3d& ya,
       delta = (JtJ + mu * Matrix4d::Identity()).ldlt().solve(-J.transpose() * st.r);
       if (!delta.allFinite()) return res;
     }
-    const Vector3d da = st.t1 * delta[0] + st.t2 * delta[1];
-    const Vector3d db = st.t1 * delta[2] + st.t2 * delta[3];
+    // The step in local coordinates (a rotation keeps its length).
+    const Vector3d da = ta.t[0] * delta[0] + ta.t[1] * delta[1];
+    const Vector3d db = tb.t[0] * delta[2] + tb.t[1] * delta[3];
     double lambda = 1.0;
     const double na = da.norm(), nb = db.norm();
     if (na > 0.5 * A.radius) lambda = std::min(lambda, 0.5 * A.radius / na);
     if (nb > 0.5 * B.radius) lambda = std::min(lambda, 0.5 * B.radius / nb);
     bool accepted = false;
     for (int ls = 0; ls < 12 && !accepted; ++ls, lambda *= 0.5) {
-      const Vector3d xa = st.sa.y + A.R.transpose() * (lambda * da);
-      const Vector3d xb = st.sb.y + B.R.transpose() * (lambda * db);
+      const Vector3d xa = st.sa.y + lambda * da;
+      const Vector3d xb = st.sb.y + lambda * db;
       accepted = ProjectAndEvaluate(A.s, xa, &sa) && ProjectAndEvaluate(B.s, xb, &sb) &&
                  EvalPair(A, B, sa, sb, L, &trial) &&
                  trial.r_norm < (1.0 - 1e-4 * lambda) * st.r_norm;
