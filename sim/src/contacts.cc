@@ -199,13 +199,20 @@ double QueryGap(const ContactCache& c, const ContactPair& cp, const Surface& sb,
 void SelectCandidates(const Model& m, const Kinematics& kin, ContactCache& c) {
   const int stamp = c.stamp;
   c.due.clear();
-  for (size_t p = 0; p < m.contact_pairs.size(); ++p) {
-    const ContactPair& cp = m.contact_pairs[p];
-    if (c.skip_separated && c.travel[cp.surface_a] + c.travel[cp.surface_b] < c.due_travel[p])
-      continue;
-    c.due.push_back(static_cast<int>(p));
-    c.placed_stamp[cp.surface_a] = stamp;
-    c.placed_stamp[cp.surface_b] = stamp;
+  // Plain pointers: the stores into placed_stamp cannot then make the compiler reload the
+  // vectors' data in every iteration.
+  const ContactPair* pairs = m.contact_pairs.data();
+  const double* travel = c.travel.data();
+  const double* due_travel = c.due_travel.data();
+  int* placed_stamp = c.placed_stamp.data();
+  const int npairs = static_cast<int>(m.contact_pairs.size());
+  const bool skip = c.skip_separated;
+  for (int p = 0; p < npairs; ++p) {
+    const int a = pairs[p].surface_a, b = pairs[p].surface_b;
+    if (skip && travel[a] + travel[b] < due_travel[p]) continue;
+    c.due.push_back(p);
+    placed_stamp[a] = stamp;
+    placed_stamp[b] = stamp;
   }
   for (int sf : c.surfaces) {
     if (c.placed_stamp[sf] != stamp) continue;
@@ -266,7 +273,14 @@ void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, Ele
                       ContactCache& cache) {
   loads.contact_force.assign(m.contacts.size(), Eigen::Vector3d::Zero());
   loads.contact_penetration.assign(m.contacts.size(), 0.0);
-  loads.contact_pair_power.assign(m.contact_pairs.size(), 0.0);
+  // The pair powers: only the entries the last evaluation set go back to zero.
+  if (loads.contact_pair_power.size() != m.contact_pairs.size() ||
+      cache.warm.size() != m.contact_pairs.size()) {
+    loads.contact_pair_power.assign(m.contact_pairs.size(), 0.0);
+  } else {
+    for (int p : cache.powered) loads.contact_pair_power[p] = 0.0;
+  }
+  cache.powered.clear();
   loads.contact_offset = s.contact_offset;
   loads.active_pairs = 0;
   loads.deep_pair = -1;
@@ -340,6 +354,7 @@ void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, Ele
     // where a contact that never pulls cuts the force off, the elastic load it cut.
     loads.dissipation_power += friction_power - (Fn - l.elastic) * rate;
     loads.contact_pair_power[p] = F_B.dot(v_rel);
+    cache.powered.push_back(p);
     ++loads.active_pairs;
     loads.contact_force[cp.contact] += cp.a_is_master ? F_B : Eigen::Vector3d(-F_B);
     loads.contact_penetration[cp.contact] = std::max(loads.contact_penetration[cp.contact], pen);
