@@ -80,6 +80,9 @@ constexpr double kSkipSlack = 1e-9;  // [m]
 void BuildCache(const Model& m, ContactCache& c) {
   const size_t npairs = m.contact_pairs.size(), nsurf = m.surfaces.size();
   c.warm.assign(npairs, EllipsoidPairCache{});
+  c.warm_prev.assign(npairs, EllipsoidPairCache{});
+  c.warm_time.assign(npairs, 0.0);
+  c.warm_prev_time.assign(npairs, 0.0);
   c.pairs_of.assign(nsurf, {});
   c.boxes.assign(nsurf, AlignedBox{});
   for (size_t i = 0; i < npairs; ++i) {
@@ -242,14 +245,42 @@ void SelectCandidates(const Model& m, const Kinematics& kin, ContactCache& c) {
   }
 }
 
-// The geometry query of a candidate pair.
-ContactGeometry QueryPair(const Model& m, ContactCache& c, int p) {
+// The warm start of an ellipsoid pair at `time`: its last solution, or, when the pair was
+// solved in the last two evaluations at comparable intervals, the solution extrapolated
+// linearly along the pair's motion (in each body's local coordinates; the query projects the
+// points onto the surfaces). The extrapolation is not used where it would move a point by
+// more than a twentieth of the body's bounding radius (a jump between solution branches).
+EllipsoidPairCache WarmStart(const ContactCache& c, const ContactPair& cp, int p, double time) {
+  const EllipsoidPairCache& w = c.warm[p];
+  const EllipsoidPairCache& w0 = c.warm_prev[p];
+  if (!c.extrapolate_warm_start || !w.valid || !w0.valid) return w;
+  const double h0 = c.warm_time[p] - c.warm_prev_time[p];
+  const double h1 = time - c.warm_time[p];
+  if (!(h0 > 0.0 && h1 >= 0.0 && h1 <= 2.0 * h0)) return w;
+  const double f = h1 / h0;
+  const Eigen::Vector3d da = f * (w.y_a - w0.y_a), db = f * (w.y_b - w0.y_b);
+  if (da.norm() > 0.05 * c.bounding_radius[cp.surface_a] ||
+      db.norm() > 0.05 * c.bounding_radius[cp.surface_b])
+    return w;
+  return {true, w.y_a + da, w.y_b + db};
+}
+
+// The geometry query of a candidate pair at `time`.
+ContactGeometry QueryPair(const Model& m, ContactCache& c, int p, double time) {
   const ContactPair& cp = m.contact_pairs[p];
   const PlacedSurface& a = c.placed[cp.surface_a];
   const PlacedSurface& b = c.placed[cp.surface_b];
   switch (m.surfaces[cp.surface_b].kind) {
-    case SurfaceKind::kEllipsoid:
-      return CalcEllipsoidEllipsoidContact(a.ellipsoid, b.ellipsoid, &c.warm[p]);
+    case SurfaceKind::kEllipsoid: {
+      EllipsoidPairCache start = WarmStart(c, cp, p, time);
+      const ContactGeometry g = CalcEllipsoidEllipsoidContact(a.ellipsoid, b.ellipsoid, &start);
+      // The last solution becomes the one before (or none, after a cold start).
+      c.warm_prev[p] = c.warm[p];
+      c.warm_prev_time[p] = c.warm_time[p];
+      c.warm[p] = start;
+      c.warm_time[p] = time;
+      return g;
+    }
     case SurfaceKind::kPlane:
       return CalcEllipsoidPlaneContact(a.ellipsoid, b.plane, m.contacts[cp.contact].boundary_width);
     case SurfaceKind::kCylinder:
@@ -306,7 +337,8 @@ void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, Ele
     const Contact& ct = m.contacts[cp.contact];
     const Surface& sa = m.surfaces[cp.surface_a];
     const Surface& sb = m.surfaces[cp.surface_b];
-    const ContactGeometry g = QueryPair(m, cache, p);
+    const ContactGeometry g = QueryPair(m, cache, p, s.time);
+    cache.iterations += g.iterations;
     if (!g.touching) {
       if (cache.skip_separated) ScheduleNextTest(cp, QueryGap(cache, cp, sb, g), cache, p);
       continue;

@@ -355,19 +355,22 @@ TEST(ContactTest, PairDistancesMatchClosedForms) {
 // ------------------------------------------------------------ Skipping separated pairs
 
 // The largest difference of the contact loads of two evaluations, relative to the largest
-// force (1 N at least).
+// force (1 N at least), and of the penetrations over 1 mm. (The number of active pairs is
+// no measure: a resting pair of INITIAL_TYPE="CORRECT" contacts has a penetration of
+// round-off size beyond its offset, so a difference of 1e-16 m switches it on or off.)
 double ContactLoadDifference(const ElementLoads& a, const ElementLoads& b) {
-  double scale = 1.0, diff = 0.0;
+  double scale = 1.0, diff = 0.0, pen = 0.0;
   for (size_t c = 0; c < a.contact_force.size(); ++c) {
     scale = std::max({scale, a.contact_force[c].norm(), b.contact_force[c].norm()});
     diff = std::max(diff, (a.contact_force[c] - b.contact_force[c]).norm());
+    pen = std::max(pen, std::abs(a.contact_penetration[c] - b.contact_penetration[c]));
   }
-  return diff / scale;
+  return std::max(diff / scale, pen / 1e-3);
 }
 
 // The pedestrian example's first 8 ms (standing on the ground, the bumper reaching the legs
 // at about 2 ms, arms beside the torso) with and without skipping separated pairs: the
-// same pairs touch in every step and the forces agree to the Newton tolerance, while the
+// forces and penetrations agree to the Newton tolerance, while the
 // skipping tests less than a third of the pairs.
 TEST(ContactSkipTest, SkippingSeparatedPairsGivesTheSameLoads) {
   Diagnostics diag;
@@ -383,7 +386,6 @@ TEST(ContactSkipTest, SkippingSeparatedPairsGivesTheSameLoads) {
   for (int i = 0; i < steps; ++i) {
     ASSERT_EQ(Step(*m, s_on, d_on), "");
     ASSERT_EQ(Step(*m, s_off, d_off), "");
-    ASSERT_EQ(d_on.loads.active_pairs, d_off.loads.active_pairs) << "step " << i;
     worst = std::max(worst, ContactLoadDifference(d_on.loads, d_off.loads));
     tested += static_cast<long>(d_on.contact_cache.due.size());
     active += d_on.loads.active_pairs;
@@ -393,6 +395,32 @@ TEST(ContactSkipTest, SkippingSeparatedPairsGivesTheSameLoads) {
   for (int k = 0; k < m->nq; ++k) EXPECT_NEAR(s_on.q[k], s_off.q[k], 1e-12) << "q " << k;
   EXPECT_GT(active, steps * 5);  // contact-rich: the feet, the bumper, the arms
   EXPECT_LT(tested, steps * static_cast<long>(m->contact_pairs.size()) / 3);
+  RecordProperty("pairs_tested_per_step", std::to_string(static_cast<double>(tested) / steps));
+  RecordProperty("pairs_active_per_step", std::to_string(static_cast<double>(active) / steps));
+}
+
+// The same 8 ms with the warm starts extrapolated along each pair's motion and without: the
+// forces and penetrations agree to the Newton tolerance, and the extrapolated starts
+// need fewer iterations (one Newton step where the plain warm start takes two).
+TEST(ContactSkipTest, ExtrapolatedWarmStartsGiveTheSameLoadsInFewerIterations) {
+  Diagnostics diag;
+  const std::optional<Model> m =
+      CompileDeckFile(std::string(MANIKIN_SOURCE_DIR) + "/models/e_ped50el.xml", {}, diag);
+  ASSERT_TRUE(m.has_value()) << Lines(diag);
+  State s_on = MakeInitialState(*m), s_off = s_on;
+  Data d_on, d_off;
+  d_off.contact_cache.extrapolate_warm_start = false;
+  double worst = 0.0;
+  for (int i = 0; i < 800; ++i) {
+    ASSERT_EQ(Step(*m, s_on, d_on), "");
+    ASSERT_EQ(Step(*m, s_off, d_off), "");
+    worst = std::max(worst, ContactLoadDifference(d_on.loads, d_off.loads));
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(d_off.contact_cache.iterations, 1000);
+  EXPECT_LT(d_on.contact_cache.iterations, 0.75 * d_off.contact_cache.iterations);
+  RecordProperty("iterations_extrapolated", std::to_string(d_on.contact_cache.iterations));
+  RecordProperty("iterations_plain", std::to_string(d_off.contact_cache.iterations));
 }
 
 // Two balls 0.1 m apart, one of them at 300 m/s (3 mm a step of 1e-5 s): the skipping never

@@ -78,7 +78,15 @@ struct ContactCache {
   // against); on, a pair known to be apart by a gap is not tested again until its two
   // surfaces could have moved by that gap, which gives the same loads.
   bool skip_separated = true;
-  std::vector<EllipsoidPairCache> warm;    // (npairs)
+  // On: an ellipsoid pair solved in the last two evaluations starts its Newton solve from
+  // the solution extrapolated along its motion (one iteration instead of two at the models'
+  // step); off: from the last solution. Both converge to the same answer.
+  bool extrapolate_warm_start = true;
+  std::vector<EllipsoidPairCache> warm;       // (npairs) the last solution
+  std::vector<EllipsoidPairCache> warm_prev;  // (npairs) the one before
+  std::vector<double> warm_time;              // [s] (npairs) the time of the last solution
+  std::vector<double> warm_prev_time;         // [s] (npairs) of the one before
+  long iterations = 0;  // geometry-query iterations summed over the evaluations (diagnostic)
   std::vector<std::vector<int>> pairs_of;  // surface -> pairs it is side A or B of
   std::vector<int> surfaces;               // surfaces in any pair
   std::vector<AlignedBox> boxes;           // (nsurface) of the last evaluation that placed it
@@ -105,7 +113,7 @@ struct ContactCache {
   std::vector<PlacedSurface> placed;
   std::vector<int> due;         // pairs tested in this evaluation
   std::vector<int> candidates;  // of those, the pairs whose boxes overlap
-  std::vector<int> powered;     // pairs whose contact_pair_power is non-zero
+  std::vector<int> powered;     // pairs whose contact_pair_power the last evaluation set
 };
 
 // Adds the loads of every restraint at `state` to `loads` (f_ext, tau), evaluating the
