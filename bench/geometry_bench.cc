@@ -1,6 +1,7 @@
 // Contact geometry speed, per pair: ellipsoid-plane, ellipsoid-ellipsoid cold and
-// warm-started along a time-stepping sequence (dt = 1e-5 s), ellipsoid-cylinder; degree 2 and
-// higher degrees. The `iterations` counter is the mean solver iterations per pair.
+// warm-started along a time-stepping sequence (dt = 1e-5 s; from the last solution and
+// extrapolated from the last two), ellipsoid-cylinder; degree 2 and higher degrees. The
+// `iterations` counter is the mean solver iterations per pair.
 
 #include <benchmark/benchmark.h>
 
@@ -103,6 +104,37 @@ void BM_EllipsoidEllipsoidWarm(benchmark::State& state) {
   state.counters["iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_EllipsoidEllipsoidWarm)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kNanosecond);
+
+// The same sequence with the warm start extrapolated from the last two solutions, as the
+// step's contact loop does (sim/src/contacts.cc): one Newton iteration instead of two.
+void BM_EllipsoidEllipsoidWarmExtrapolated(benchmark::State& state) {
+  const double degree = static_cast<double>(state.range(0));
+  const Ellipsoid a = BodyA(degree);
+  const std::vector<Ellipsoid> seq = Sequence(degree, 20000);
+  manikin::EllipsoidPairCache cache, last, before;
+  size_t i = 0;
+  double iterations = 0;
+  for (auto _ : state) {
+    cache = last;
+    if (last.valid && before.valid) {
+      cache.y_a = 2.0 * last.y_a - before.y_a;
+      cache.y_b = 2.0 * last.y_b - before.y_b;
+    }
+    const manikin::ContactGeometry c = manikin::CalcEllipsoidEllipsoidContact(a, seq[i], &cache);
+    benchmark::DoNotOptimize(c);
+    before = last;
+    last = cache;
+    iterations += c.iterations;
+    i = (i + 1) % seq.size();
+    if (i == 0) before.valid = false;  // the sequence starts again: no motion to follow
+  }
+  state.counters["iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_EllipsoidEllipsoidWarmExtrapolated)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Unit(benchmark::kNanosecond);
 
 // The broad-phase reject: bounding spheres apart.
 void BM_EllipsoidEllipsoidApart(benchmark::State& state) {

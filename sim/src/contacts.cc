@@ -76,6 +76,7 @@ AlignedBox Box(const Surface& s, const PlacedSurface& p, double boundary_width) 
 // coordinates (1e-16 m a step against 1e-9 m); the fraction keeps a tenth of g in reserve.
 constexpr double kSkipFraction = 0.9;
 constexpr double kSkipSlack = 1e-9;  // [m]
+constexpr double kInvSqrt2 = 1.0 / std::numbers::sqrt2;
 
 void BuildCache(const Model& m, ContactCache& c) {
   const size_t npairs = m.contact_pairs.size(), nsurf = m.surfaces.size();
@@ -147,7 +148,7 @@ void UpdateTravel(const Model& m, const Kinematics& kin, ContactCache& c) {
     const SpatialTransform& X = kin.X_link_world[l];
     SpatialTransform& P = c.X_prev[l];
     c.moved_origin[l] = c.have_prev ? (X.r - P.r).norm() : 0.0;
-    c.moved_turn[l] = c.have_prev ? (X.E - P.E).norm() / std::numbers::sqrt2 : 0.0;
+    c.moved_turn[l] = c.have_prev ? (X.E - P.E).norm() * kInvSqrt2 : 0.0;
     P = X;
   }
   c.have_prev = true;
