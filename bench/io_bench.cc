@@ -1,7 +1,8 @@
 // Cost of appending one output frame to the run output files (docs/file-formats.md): a
 // kinematics frame of a 60-body model (with and without 2000 facet nodes), a time-history
-// row of 100 columns, a JNTPOS frame of 60 joints. Every append includes the flush that lets
-// a run that stops early leave a readable file.
+// row of 100 columns, a JNTPOS frame of 60 joints. Every kinematics and JNTPOS append
+// includes the flush that lets a run that stops early leave a readable file; time-history
+// rows go into the writer's buffer (a run flushes it once a second).
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>

@@ -21,6 +21,7 @@ add_library(manikin_core
   src/kinematics_file.cc
   src/number.cc
   src/output_file.cc
+  src/round_trip.cc
   src/schema.cc
   src/schema_table.cc
   src/table.cc

@@ -14,9 +14,8 @@
 namespace manikin {
 
 void AppendRoundTrip(std::string& out, double x) {
-  char buf[32];  // the shortest round-trip form of a double has at most 24 characters
-  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, x);
-  out.append(buf, r.ptr);
+  char buf[output::kRoundTripRoom];  // the text itself has at most 24 characters
+  out.append(buf, output::WriteRoundTrip(buf, x));
 }
 
 std::string FormatRoundTrip(double x) {
@@ -42,6 +41,7 @@ OutputFile::~OutputFile() { Close(); }
 
 OutputFile::OutputFile(OutputFile&& o) noexcept
     : file_(std::exchange(o.file_, nullptr)),
+      buffer_(std::move(o.buffer_)),
       path_(std::move(o.path_)),
       error_(std::move(o.error_)) {}
 
@@ -49,6 +49,7 @@ OutputFile& OutputFile::operator=(OutputFile&& o) noexcept {
   if (this != &o) {
     Close();
     file_ = std::exchange(o.file_, nullptr);
+    buffer_ = std::move(o.buffer_);
     path_ = std::move(o.path_);
     error_ = std::move(o.error_);
   }
@@ -60,7 +61,14 @@ std::string OutputFile::Open(const std::string& path) {
   path_ = path;
   error_.clear();
   file_ = std::fopen(path.c_str(), "wb");
-  if (file_ == nullptr) error_ = "cannot create " + path + ": " + std::strerror(errno);
+  if (file_ == nullptr) {
+    error_ = "cannot create " + path + ": " + std::strerror(errno);
+    return error_;
+  }
+  // One large buffer (stdio's own is a page): a file of many short rows reaches the
+  // operating system in a few large writes. Kept across reopening.
+  if (!buffer_) buffer_ = std::make_unique<char[]>(kBufferSize);
+  std::setvbuf(file_, buffer_.get(), _IOFBF, kBufferSize);
   return error_;
 }
 
@@ -72,6 +80,8 @@ std::string OutputFile::Write(std::string_view text, bool flush) {
   }
   return error_;
 }
+
+std::string OutputFile::Flush() { return Write({}, true); }
 
 std::string OutputFile::Close() {
   if (file_ != nullptr) {

@@ -17,6 +17,12 @@ struct Lines {
 };
 Lines SplitLines(std::string_view text);
 
+// Room WriteRoundTrip needs at `p` [characters]: it may write past the end of its text.
+constexpr int kRoundTripRoom = 48;
+// Writes the shortest decimal text that reads back as exactly `x`, the same characters as
+// std::to_chars(p, p + kRoundTripRoom, x) (round_trip.cc), and returns the end of the text.
+char* WriteRoundTrip(char* p, double x);
+
 // Reads a whole file; nullopt and `why` ("cannot open: No such file or directory") on failure.
 std::optional<std::string> ReadFile(const std::string& path, std::string& why);
 

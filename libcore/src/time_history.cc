@@ -15,6 +15,9 @@ namespace {
 constexpr std::string_view kVersionLine = "# manikin time-history 1";
 constexpr std::string_view kVersionPrefix = "# manikin time-history ";
 constexpr const char* kHeaderLabels[] = {"signal", "component", "unit", "filter"};
+// Room for one cell: the longest shortest round-trip form of a double
+// (`-2.2250738585072014e-308`, 24 characters) and what WriteRoundTrip may write past it.
+constexpr size_t kMaxCell = output::kRoundTripRoom;
 
 // ---------------------------------------------------------------- CSV cells
 
@@ -256,6 +259,7 @@ std::string TimeHistoryWriter::Open(const std::string& path,
     }
     header += '\n';
   }
+  row_.assign((columns_.size() + 1) * (kMaxCell + 1), '\0');
   return file_.Write(header, true);
 }
 
@@ -271,18 +275,25 @@ std::string TimeHistoryWriter::Append(double time, std::span<const double> value
                                 (rows_ > 0 ? " after " + FormatRoundTrip(last_time_) : "") +
                                 " in " + file_.path() + " is not finite or not increasing");
   }
-  row_.clear();
-  AppendRoundTrip(row_, time);
+  // The row is printed straight into the reused row buffer, which Open sized for the
+  // longest row (kMaxCell per cell), and handed to the file's buffer without a flush.
+  char* const begin = row_.data();
+  char* p = output::WriteRoundTrip(begin, time);
   for (double v : values) {
-    row_ += ',';
-    AppendRoundTrip(row_, v);
+    *p++ = ',';
+    p = output::WriteRoundTrip(p, v);
   }
-  row_ += '\n';
-  if (std::string error = file_.Write(row_, true); !error.empty()) return error;
+  *p++ = '\n';
+  if (std::string error =
+          file_.Write(std::string_view(begin, static_cast<size_t>(p - begin)), false);
+      !error.empty())
+    return error;
   ++rows_;
   last_time_ = time;
   return "";
 }
+
+std::string TimeHistoryWriter::Flush() { return file_.Flush(); }
 
 std::string TimeHistoryWriter::Close() { return file_.Close(); }
 

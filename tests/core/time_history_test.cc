@@ -4,10 +4,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <stdexcept>
 
 #include "test_util.h"
@@ -81,6 +84,50 @@ TEST(TimeHistoryTest, WriterAndReaderAgreeBitForBit) {
   }
 }
 
+// The text of a double is std::to_chars' shortest form, character for character (the
+// writer has its own faster conversion): over random bit patterns, short decimals and their
+// neighbours, powers of two and their neighbours, and the times of output grids.
+TEST(TimeHistoryTest, NumbersAreTheShortestFormOfToChars) {
+  long checked = 0, differ = 0;
+  auto check = [&](double x) {
+    char buf[64];
+    const std::string expected(buf, std::to_chars(buf, buf + sizeof buf, x).ptr);
+    const std::string text = FormatRoundTrip(x);
+    ++checked;
+    if (text != expected && ++differ <= 10)
+      ADD_FAILURE() << "'" << text << "' instead of '" << expected << "'";
+  };
+  std::mt19937_64 random(15);
+  for (int i = 0; i < 500000; ++i) {
+    const uint64_t bits = random();
+    double x;
+    std::memcpy(&x, &bits, sizeof x);
+    check(x);
+  }
+  for (int m = 1; m < 3000; ++m) {
+    for (int e = -30; e <= 30; ++e) {
+      const double x = m * std::pow(10.0, e);
+      check(x);
+      check(-x);
+      check(std::nextafter(x, 0.0));
+      check(std::nextafter(x, INFINITY));
+    }
+  }
+  for (int e = -1074; e <= 1023; ++e) {
+    const double x = std::ldexp(1.0, e);
+    check(x);
+    check(std::nextafter(x, 0.0));
+    check(std::nextafter(x, INFINITY));
+  }
+  for (int i = 0; i <= 100000; ++i) {
+    check(i / 1e5);
+    check(i * 1e-4);
+    check(i / 3.0);
+  }
+  for (double x : HardValues()) check(x);
+  EXPECT_EQ(differ, 0) << "of " << checked;
+}
+
 TEST(TimeHistoryTest, TheFileLooksAsDocumented) {
   TempDir dir;
   const std::string path = dir.path() + "/head.csv";
@@ -103,7 +150,7 @@ TEST(TimeHistoryTest, TheFileLooksAsDocumented) {
             "1e-05,0.1,-0.0125,9.81\n");
 }
 
-TEST(TimeHistoryTest, ReadableWhileOpenAndAfterDestructionWithoutClose) {
+TEST(TimeHistoryTest, ReadableAfterFlushAndAfterDestructionWithoutClose) {
   TempDir dir;
   const std::string path = dir.path() + "/open.csv";
   {
@@ -119,6 +166,7 @@ TEST(TimeHistoryTest, ReadableWhileOpenAndAfterDestructionWithoutClose) {
       const double v[] = {double(i), 2.0 * i, 3.0 * i};
       ASSERT_EQ(w.Append(i * 1e-3, v), "");
     }
+    ASSERT_EQ(w.Flush(), "");
     r = ReadTimeHistory(path);
     ASSERT_TRUE(r.ok()) << r.error();
     EXPECT_EQ(r.value->time.size(), 3u);
@@ -133,8 +181,9 @@ TEST(TimeHistoryTest, ReadableWhileOpenAndAfterDestructionWithoutClose) {
   EXPECT_EQ(r.value->values[2][3], 9.0);
 }
 
-// A run that dies (no destructor, no stdio flush at exit) keeps every appended row.
-TEST(TimeHistoryTest, AProcessThatDiesKeepsEveryAppendedRow) {
+// A run that dies (no destructor, no stdio flush at exit) keeps every row up to its last
+// flush; the rows appended after it are still in the buffer.
+TEST(TimeHistoryTest, AProcessThatDiesKeepsEveryFlushedRow) {
   TempDir dir;
   const std::string path = dir.path() + "/killed.csv";
   const pid_t pid = fork();
@@ -142,9 +191,10 @@ TEST(TimeHistoryTest, AProcessThatDiesKeepsEveryAppendedRow) {
   if (pid == 0) {
     TimeHistoryWriter w;
     if (!w.Open(path, HeadColumns()).empty()) _exit(2);
-    for (int i = 0; i < 5; ++i) {
+    for (int i = 0; i < 6; ++i) {
       const double v[] = {0.5 * i, 1, 2};
       w.Append(i * 1e-4, v);
+      if (i == 4 && !w.Flush().empty()) _exit(3);
     }
     _exit(0);
   }
@@ -156,6 +206,39 @@ TEST(TimeHistoryTest, AProcessThatDiesKeepsEveryAppendedRow) {
   ASSERT_TRUE(r.ok()) << r.error();
   ASSERT_EQ(r.value->time.size(), 5u);
   EXPECT_EQ(r.value->values[0][4], 2.0);
+}
+
+// Rows beyond the buffer reach the file in whole blocks without a flush: a process that
+// dies leaves a readable file of the first rows, in order, its partial last row dropped.
+TEST(TimeHistoryTest, AProcessThatDiesWithoutFlushKeepsTheWrittenBlocks) {
+  TempDir dir;
+  const std::string path = dir.path() + "/blocks.csv";
+  constexpr int kRows = 20000;  // about 1.2 MB: many buffers
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    TimeHistoryWriter w;
+    if (!w.Open(path, HeadColumns()).empty()) _exit(2);
+    for (int i = 0; i < kRows; ++i) {
+      const double v[] = {1.0 / (i + 3), -0.1 * i, std::sqrt(i + 0.5)};
+      if (!w.Append(i * 1e-4, v).empty()) _exit(3);
+    }
+    _exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  const ReadResult<TimeHistory> r = ReadTimeHistory(path);
+  ASSERT_TRUE(r.ok()) << r.error();
+  const size_t n = r.value->time.size();
+  EXPECT_GT(n, size_t{kRows / 2});
+  EXPECT_LT(n, size_t{kRows});
+  for (size_t i = 0; i < n; ++i) {
+    ASSERT_EQ(r.value->time[i], static_cast<double>(i) * 1e-4);
+    ASSERT_EQ(r.value->values[0][i], 1.0 / (static_cast<double>(i) + 3));
+    ASSERT_EQ(r.value->values[2][i], std::sqrt(static_cast<double>(i) + 0.5));
+  }
 }
 
 constexpr const char* kHeader =

@@ -1,9 +1,12 @@
 #pragma once
 // What the run output formats share (docs/file-formats.md): numbers printed so that they
-// read back to the same double, and an output file that is written from the start and
-// flushed on request, so that a run that stops early leaves every flushed byte readable.
+// read back to the same double, and an output file that is written from the start through
+// a large buffer and flushed on request, so that a run that stops early leaves every
+// flushed byte readable.
 
+#include <cstddef>
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,10 +23,14 @@ std::string FormatRoundTrip(double x);
 // follow. nullopt when the token is not such a number or lies outside the double range.
 std::optional<double> ParseRoundTrip(std::string_view token);
 
-// An output file written from its start. Nothing is buffered beyond a Write without flush.
-// The first write error is sticky: every later call returns the same message.
+// An output file written from its start through a buffer of kBufferSize bytes: what a Write
+// without flush leaves in the buffer reaches the operating system when the buffer fills
+// (one write of the whole buffer), at the next flush or at Close. The first write error is
+// sticky: every later call returns the same message.
 class OutputFile {
  public:
+  static constexpr std::size_t kBufferSize = 64 * 1024;  // [byte]
+
   OutputFile() = default;
   ~OutputFile();  // closes the file
   OutputFile(const OutputFile&) = delete;
@@ -36,6 +43,8 @@ class OutputFile {
   // Writes `text` and, when `flush` is true, hands everything written so far to the
   // operating system (fflush), where it survives the end of the process.
   std::string Write(std::string_view text, bool flush);
+  // Hands everything written so far to the operating system; "" or the sticky error.
+  std::string Flush();
   // Flushes and closes; "" when every write succeeded. Nothing happens when not open.
   std::string Close();
 
@@ -44,6 +53,7 @@ class OutputFile {
 
  private:
   std::FILE* file_ = nullptr;
+  std::unique_ptr<char[]> buffer_;  // file_'s stdio buffer (kBufferSize), allocated by Open
   std::string path_;
   std::string error_;
 };

@@ -12,9 +12,11 @@
 // After the version line come four header rows, each starting with its label, that name
 // the signal, component, unit and filter of every data column; then one row per output
 // time with the time [s] in the first cell. Numbers are written in the shortest form that
-// reads back to the same double. The writer flushes every row, so a run that stops early
-// leaves a file with every row written so far; the reader drops a last line that has no end
-// of line (a row the writer did not finish) and says so in a warning.
+// reads back to the same double. The writer collects rows in its file's buffer and writes
+// them in blocks (OutputFile::kBufferSize), at Flush and at Close, so a process that dies
+// leaves a file with every row up to its last flush and perhaps part of the next block; the
+// reader drops a last line that has no end of line (a row the writer did not finish) and
+// says so in a warning.
 
 #include <cstddef>
 #include <span>
@@ -45,7 +47,8 @@ struct TimeHistory {
   int FindColumn(std::string_view signal, std::string_view component) const;
 };
 
-// Writes a time-history file row by row, flushing every row.
+// Writes a time-history file row by row through a buffer (each row formatted once, into a
+// reused row buffer, without allocation), flushed by Flush and Close.
 //
 // Write failures (disk full) are returned as messages; the first one is sticky. Misuse
 // throws: Append before Open or after Close (std::logic_error), a wrong number of values,
@@ -61,8 +64,10 @@ class TimeHistoryWriter {
   // Creates (or truncates) `path` and writes the version line and the header rows.
   // Returns "" on success, else what failed ("cannot create run/x.csv: ...").
   std::string Open(const std::string& path, std::vector<TimeHistoryColumn> columns);
-  // Writes one row: time [s] and one value per column. "" on success.
+  // Writes one row: time [s] and one value per column, into the buffer. "" on success.
   std::string Append(double time, std::span<const double> values);
+  // Hands every appended row to the operating system. "" on success.
+  std::string Flush();
   // Closes the file; "" when every write succeeded. Open may be called again afterwards.
   std::string Close();
 
