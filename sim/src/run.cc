@@ -119,7 +119,8 @@ KinematicsGeometry Geometry(const Model& m) {
 // itself: the filtered time-history files, the injury criteria, the PEAK and INJURY files.
 class Recording {
  public:
-  explicit Recording(const Model& m) : m_(m) {
+  // `rows` and `steps`: how many output rows and steps the run expects (room reserved).
+  Recording(const Model& m, size_t rows, size_t steps) : m_(m) {
     files_.resize(m.output_files.size());
     for (size_t i = 0; i < m.output_files.size(); ++i) {
       const auto& ch = m.output_files[i].channels;
@@ -150,6 +151,18 @@ class Recording {
         }
       }
     }
+    // Room for the whole run, so that keeping a row does not allocate.
+    out_time_.reserve(rows);
+    out_step_.reserve(rows);
+    if (extended_) step_time_.reserve(steps);
+    for (size_t i = 0; i < files_.size(); ++i) {
+      if (!files_[i].kept) continue;
+      const auto& ch = m.output_files[i].channels;
+      for (size_t c = 0; c < ch.size(); ++c)
+        (ch[c].extended ? files_[i].step[c] : files_[i].raw[c])
+            .reserve(ch[c].extended ? steps : rows);
+    }
+    for (Slot& slot : slots_) slot.samples.reserve(slot.channel->extended ? steps : rows);
   }
 
   bool has_extended() const { return extended_; }
@@ -474,17 +487,29 @@ std::string OpenRunFiles(const Model& m, const RunOptions& opt, const RunPaths& 
   return "";
 }
 
+// How many samples a grid of `step` [s] (the time step when 0) puts from the start to
+// `t_end` [s]: room to reserve, at most 2^22.
+size_t ExpectedCount(const Model& m, double t_end, double step) {
+  const double h = step > 0 ? step : m.time_step;
+  const double n = (t_end - m.time_start) / h + 2.0;
+  return n > 0 && std::isfinite(n) ? static_cast<size_t>(std::min(n, 4194304.0)) : 0;
+}
+
 // What a run records at its output and animation times, and at every step for the
 // EXTENDED_SAMPLING channels, into the files and the Recording kept for post-processing.
 class RunRecorder {
  public:
-  RunRecorder(const Model& m, RunFiles& files)
+  // `t_end` [s]: where the run is to end (room for its rows is reserved).
+  RunRecorder(const Model& m, RunFiles& files, double t_end)
       : m_(m),
         files_(files),
         poses_(m.nbody()),
         dof_stamp_(3 * m.njoint(), -1),
         dof_values_(3 * m.njoint()),
-        rec_(m) {}
+        constraint_stamp_(2 * m.njoint(), -1),
+        constraint_load_(2 * m.njoint(), Vector6d::Zero()),
+        rec_(m, ExpectedCount(m, t_end, m.output_step), ExpectedCount(m, t_end, m.time_step)),
+        last_flush_(std::chrono::steady_clock::now()) {}
 
   // The poses into the kinematics file and the joints into the JNTPOS file.
   std::string WriteKinematics(const State& s, const Data& d) {
@@ -492,8 +517,21 @@ class RunRecorder {
       poses_[b] = Pose(m_.body_X_link[b] * d.kin.X_link_world[m_.body_link[b]]);
     if (std::string err = files_.kinematics.Append(s.time, poses_); !err.empty()) return err;
     // The JNTPOS file follows the animation grid: a settling run is imported from its last
-    // frame (or the one nearest a time), which needs no finer grid than the pictures.
-    return files_.jntpos.Append({s.time, CalcJntposJoints(m_, s)});
+    // frame (or the one nearest a time), which needs no finer grid than the pictures. The
+    // frame's joints, types and names are built once; each frame sets the values.
+    if (jntpos_joint_.empty()) {
+      jntpos_.joints = CalcJntposJoints(m_, s);
+      for (JointIndex j = 0; j < m_.njoint(); ++j)
+        if (!JointDofNames(m_.joint_type[j]).empty()) jntpos_joint_.push_back(j);
+    } else {
+      for (size_t k = 0; k < jntpos_joint_.size(); ++k) {
+        CalcJointDofs(m_, s.q, s.v, jntpos_joint_[k], x_, nullptr);
+        auto& dofs = jntpos_.joints[k].dofs;
+        for (size_t i = 0; i < dofs.size(); ++i) dofs[i].second = x_[i];
+      }
+    }
+    jntpos_.time = s.time;
+    return files_.jntpos.Append(jntpos_);
   }
 
   // One row of every time-history file, and the criteria's inputs, at an output time.
@@ -507,6 +545,15 @@ class RunRecorder {
       if (std::string err = files_.histories[i].Append(s.time, row_); !err.empty()) return err;
     }
     rec_.KeepInjuryRow([&](const Channel& c) { return Value(s, d, c); }, false);
+    // The rows reach the files in large blocks; at least once a second (wall time) every
+    // file is flushed, so that a run that dies leaves its rows up to about a second ago.
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_flush_ >= std::chrono::seconds(1)) {
+      last_flush_ = now;
+      for (TimeHistoryWriter& h : files_.histories) {
+        if (std::string err = h.Flush(); !err.empty()) return err;
+      }
+    }
     return std::string();
   }
 
@@ -524,6 +571,17 @@ class RunRecorder {
   // A channel's value; a joint's D/R values, rates or accelerations are computed once per
   // record for all its columns (a joint with three DOFs has three columns per signal).
   double Value(const State& s, const Data& d, const Channel& c) {
+    // A joint's constraint wrench, computed once per record for all its columns.
+    if (c.source == ChannelSource::kProbe &&
+        m_.probes[c.index].kind == SensorKind::kJointConstraint) {
+      const Sensor& sn = m_.probes[c.index];
+      const int key = 2 * sn.joint + (sn.child_side ? 1 : 0);
+      if (constraint_stamp_[key] != stamp_) {
+        constraint_stamp_[key] = stamp_;
+        constraint_load_[key] = CalcJointConstraintLoad(m_, s, d, sn.joint, sn.child_side);
+      }
+      return CalcJointConstraintSignal(sn, constraint_load_[key]);
+    }
     if (c.source != ChannelSource::kJointDof) return CalcChannelValue(m_, s, d, c);
     const int key = 3 * c.index + c.sub;
     if (dof_stamp_[key] != stamp_) {
@@ -543,8 +601,13 @@ class RunRecorder {
   std::vector<int> dof_stamp_;
   std::vector<std::vector<double>> dof_values_;
   std::vector<double> x_, xd_;
+  std::vector<int> constraint_stamp_;      // (2 njoint) the record of constraint_load_
+  std::vector<Vector6d> constraint_load_;  // (2 njoint) [N*m; N] per joint and side
+  JntposFrame jntpos_;                     // the JNTPOS frame, its values set per frame
+  std::vector<JointIndex> jntpos_joint_;   // the joint of each of jntpos_.joints
   int stamp_ = 0;
   Recording rec_;
+  std::chrono::steady_clock::time_point last_flush_;  // of the time histories
 };
 
 // Initial contacts: every pair's distance in the CSV, the pairs at or below contact in the
@@ -725,7 +788,7 @@ RunSummary RunSimulation(const Model& m, const RunOptions& opt, std::ostream& ou
   }
 
   // The initial state, its energy and contacts; then the loop.
-  RunRecorder recorder(m, files);
+  RunRecorder recorder(m, files, t_end);
   State s = MakeInitialState(m);
   Data d;
   CalcDynamics(m, s, d);

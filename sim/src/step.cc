@@ -96,13 +96,16 @@ Vector6d CalcJointConstraintLoad(const Model& m, const State& s, const Data& d, 
   return out;
 }
 
+double CalcJointConstraintSignal(const Sensor& sn, const Vector6d& f) {
+  return Pick(sn.torque ? Eigen::Vector3d(f.head<3>()) : Eigen::Vector3d(f.tail<3>()),
+              sn.component);
+}
+
 double CalcSensorValue(const Model& m, const State& s, const Data& d, const Sensor& sn) {
   switch (sn.kind) {
-    case SensorKind::kJointConstraint: {
-      const Vector6d f = CalcJointConstraintLoad(m, s, d, sn.joint, sn.child_side);
-      return Pick(sn.torque ? Eigen::Vector3d(f.head<3>()) : Eigen::Vector3d(f.tail<3>()),
-                  sn.component);
-    }
+    case SensorKind::kJointConstraint:
+      return CalcJointConstraintSignal(sn,
+                                       CalcJointConstraintLoad(m, s, d, sn.joint, sn.child_side));
     case SensorKind::kBody: {
       const FrameMotion fm = CalcFrameMotion(d.kin, sn.frame1);
       if (sn.body_signal == BodySignal::kAngPos) {
@@ -181,8 +184,24 @@ double CalcSensorValue(const Model& m, const State& s, const Data& d, const Sens
 
 void CalcSensors(const Model& m, const State& s, Data& d) {
   d.sensor.resize(m.sensors.size());
-  for (size_t i = 0; i < m.sensors.size(); ++i)
-    d.sensor[i] = CalcSensorValue(m, s, d, m.sensors[i]);
+  // The fracture sensors come in groups on one joint and side (a torque and a force
+  // component each): their joint's constraint wrench is computed once per group.
+  JointIndex joint = -1;
+  bool child_side = false;
+  Vector6d f = Vector6d::Zero();
+  for (size_t i = 0; i < m.sensors.size(); ++i) {
+    const Sensor& sn = m.sensors[i];
+    if (sn.kind != SensorKind::kJointConstraint) {
+      d.sensor[i] = CalcSensorValue(m, s, d, sn);
+      continue;
+    }
+    if (sn.joint != joint || sn.child_side != child_side) {
+      joint = sn.joint;
+      child_side = sn.child_side;
+      f = CalcJointConstraintLoad(m, s, d, joint, child_side);
+    }
+    d.sensor[i] = CalcJointConstraintSignal(sn, f);
+  }
 }
 
 std::vector<JointIndex> UpdateSwitches(const Model& m, State& s, const Data& d) {

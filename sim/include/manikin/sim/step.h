@@ -76,7 +76,14 @@ void CalcDynamics(const Model& model, const State& state, Data& data);
 Vector6d CalcJointConstraintLoad(const Model& model, const State& state, const Data& data,
                                  JointIndex j, bool child_side);
 
-// Sensor values at the state `data` was computed for.
+// The value a JOINT_CONSTRAINT sensor (or OUTPUT_JOINT_CONSTRAINT probe) takes from its
+// joint's constraint wrench `f` [N*m; N], CalcJointConstraintLoad of the sensor's joint and
+// side: the torque or force component it selects [N*m | N]. Sensors of one joint and side
+// share one wrench.
+double CalcJointConstraintSignal(const Sensor& sensor, const Vector6d& f);
+
+// Sensor values at the state `data` was computed for. The constraint wrench of a joint is
+// computed once for the consecutive sensors on the same joint and side.
 void CalcSensors(const Model& model, const State& state, Data& data);
 // One sensor's (or output probe's) value: [N | N*m | m | m/s | m/s^2 | rad | rad/s | rad/s^2].
 double CalcSensorValue(const Model& model, const State& state, const Data& data,
