@@ -1,8 +1,9 @@
 // Cost of appending one output frame to the run output files (docs/file-formats.md): a
 // kinematics frame of a 60-body model (with and without 2000 facet nodes), a time-history
 // row of 100 columns, a JNTPOS frame of 60 joints. Every kinematics and JNTPOS append
-// includes the flush that lets a run that stops early leave a readable file; time-history
-// rows go into the writer's buffer (a run flushes it once a second).
+// includes the flush that lets a run that stops early leave a readable file (a run
+// flushes its kinematics file once a second); time-history rows go into the writer's
+// buffer (also flushed by the run once a second).
 
 #include <benchmark/benchmark.h>
 #include <unistd.h>
@@ -44,6 +45,7 @@ void BM_KinematicsAppend(benchmark::State& state) {
   for (auto _ : state) {
     for (auto& p : poses) p.p[0] = t;
     benchmark::DoNotOptimize(w.Append(t, poses, nodes));
+    benchmark::DoNotOptimize(w.Flush());
     t += 1e-4;
   }
   w.Close();

@@ -128,7 +128,7 @@ Hid MakeFrameDataset(hid_t loc, const char* name, const std::vector<hsize_t>& in
   Hid dcpl = Plist(H5Pcreate(H5P_DATASET_CREATE));
   H5Pset_chunk(dcpl.get(), rank, chunk.data());
   // No chunk cache and no fill values: each frame's hyperslab goes straight to its place in
-  // the file, so that the flush after a frame writes that frame, not its whole chunk.
+  // the file, so that a flush writes the frames' metadata, not their whole chunks.
   H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER);
   Hid dapl = Plist(H5Pcreate(H5P_DATASET_ACCESS));
   H5Pset_chunk_cache(dapl.get(), 0, 0, H5D_CHUNK_CACHE_W0_DEFAULT);
@@ -762,7 +762,6 @@ std::string KinematicsWriter::Append(double time, std::span<const KinematicsPose
     AppendFrame(m.node_position.get(), "/frames/node_position", n, {m.nnode, 3},
                 reinterpret_cast<const double*>(p_WN.data()));
     AppendFrame(m.time.get(), "/frames/time", n, {}, &time);
-    Check(H5Fflush(m.file.get(), H5F_SCOPE_LOCAL), "cannot flush", m.path);
   } catch (const Failure& f) {
     m.error = "cannot write " + m.path + ": " + f.message;
     return m.error;
@@ -770,6 +769,18 @@ std::string KinematicsWriter::Append(double time, std::span<const KinematicsPose
   ++m.frames;
   m.last_time = time;
   return "";
+}
+
+std::string KinematicsWriter::Flush() {
+  if (!is_open()) throw std::logic_error("KinematicsWriter::Flush: the writer is not open");
+  Impl& m = *impl_;
+  if (!m.error.empty()) return m.error;
+  try {
+    Check(H5Fflush(m.file.get(), H5F_SCOPE_LOCAL), "cannot flush", m.path);
+  } catch (const Failure& f) {
+    m.error = "cannot write " + m.path + ": " + f.message;
+  }
+  return m.error;
 }
 
 std::string KinematicsWriter::Close() {

@@ -531,7 +531,8 @@ class RunRecorder {
       }
     }
     jntpos_.time = s.time;
-    return files_.jntpos.Append(jntpos_);
+    if (std::string err = files_.jntpos.Append(jntpos_); !err.empty()) return err;
+    return FlushWhenDue();
   }
 
   // One row of every time-history file, and the criteria's inputs, at an output time.
@@ -545,16 +546,20 @@ class RunRecorder {
       if (std::string err = files_.histories[i].Append(s.time, row_); !err.empty()) return err;
     }
     rec_.KeepInjuryRow([&](const Channel& c) { return Value(s, d, c); }, false);
-    // The rows reach the files in large blocks; at least once a second (wall time) every
-    // file is flushed, so that a run that dies leaves its rows up to about a second ago.
+    return FlushWhenDue();
+  }
+
+  // The rows and frames reach the files in large blocks; at least once a second (wall
+  // time) the time histories and the kinematics file are flushed, so that a run that dies
+  // leaves its rows and frames up to about a second ago.
+  std::string FlushWhenDue() {
     const auto now = std::chrono::steady_clock::now();
-    if (now - last_flush_ >= std::chrono::seconds(1)) {
-      last_flush_ = now;
-      for (TimeHistoryWriter& h : files_.histories) {
-        if (std::string err = h.Flush(); !err.empty()) return err;
-      }
+    if (now - last_flush_ < std::chrono::seconds(1)) return "";
+    last_flush_ = now;
+    for (TimeHistoryWriter& h : files_.histories) {
+      if (std::string err = h.Flush(); !err.empty()) return err;
     }
-    return std::string();
+    return files_.kinematics.Flush();
   }
 
   // The EXTENDED_SAMPLING channels at every step.
@@ -607,7 +612,7 @@ class RunRecorder {
   std::vector<JointIndex> jntpos_joint_;   // the joint of each of jntpos_.joints
   int stamp_ = 0;
   Recording rec_;
-  std::chrono::steady_clock::time_point last_flush_;  // of the time histories
+  std::chrono::steady_clock::time_point last_flush_;  // of the time histories and kinematics
 };
 
 // Initial contacts: every pair's distance in the CSV, the pairs at or below contact in the

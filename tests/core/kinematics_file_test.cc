@@ -175,6 +175,7 @@ TEST(KinematicsFileTest, ReadableWhileOpenAndAfterDestructionWithoutClose) {
     ExpectSameGeometry(r.value->geometry, g);
     EXPECT_TRUE(r.value->frames.empty());
     for (int f = 0; f < 70; ++f) ASSERT_EQ(w.Append(f * 0.5, Poses(3, f), Nodes(6, f)), "");
+    ASSERT_EQ(w.Flush(), "");
     r = ReadKinematicsFile(path);
     ASSERT_TRUE(r.ok()) << r.error();
     ASSERT_EQ(r.value->frames.size(), 70u);
@@ -189,8 +190,8 @@ TEST(KinematicsFileTest, ReadableWhileOpenAndAfterDestructionWithoutClose) {
 }
 
 // A run that dies without closing the file (no destructors, no atexit handlers) can still
-// be read up to its last appended frame: every frame ends with a flush.
-TEST(KinematicsFileTest, AProcessThatDiesKeepsEveryAppendedFrame) {
+// be read up to its last flushed frame; the frames appended after it are not listed.
+TEST(KinematicsFileTest, AProcessThatDiesKeepsEveryFlushedFrame) {
   TempDir dir;
   const std::string path = dir.path() + "/killed.h5";
   const pid_t pid = fork();
@@ -198,8 +199,9 @@ TEST(KinematicsFileTest, AProcessThatDiesKeepsEveryAppendedFrame) {
   if (pid == 0) {
     KinematicsWriter w;
     if (!w.Open(path, "d.xml", "killed", SmallGeometry()).empty()) _exit(2);
-    for (int f = 0; f < 100; ++f) {
+    for (int f = 0; f < 105; ++f) {
       if (!w.Append(f * 1e-3, Poses(3, f), Nodes(6, f)).empty()) _exit(3);
+      if (f == 99 && !w.Flush().empty()) _exit(4);
     }
     _exit(0);
   }
@@ -226,6 +228,7 @@ TEST(KinematicsFileTest, AnotherProcessReadsWhileTheWriterRuns) {
     KinematicsWriter w;
     if (!w.Open(path, "d.xml", "running", SmallGeometry()).empty()) _exit(2);
     for (int f = 0; f < 40; ++f) w.Append(f * 1e-3, Poses(3, f), Nodes(6, f));
+    if (!w.Flush().empty()) _exit(5);
     char c = 'r';
     if (write(ready[1], &c, 1) != 1 || read(go[0], &c, 1) != 1) _exit(3);
     for (int f = 40; f < 90; ++f) w.Append(f * 1e-3, Poses(3, f), Nodes(6, f));

@@ -3,8 +3,9 @@
 // "Kinematics"). An HDF5 file with the geometry once and, per output frame, the pose of
 // every body in the reference space and the positions of the nodes of deforming surfaces.
 //
-// The writer appends one frame with one hyperslab write per dataset and flushes the file
-// after it, so that a run that stops early can be read up to its last complete frame.
+// The writer appends one frame with one hyperslab write per dataset; Flush hands the file's
+// state to the operating system (H5Fflush), so that a run that stops early can be read up
+// to its last flushed frame (a run flushes once a second of wall time and at Close).
 // HDF5 is an implementation detail: no HDF5 type or header appears here, and the library is
 // linked privately. Opening a writer or reading a file turns off HDF5's automatic printing
 // of its error stack for the process (H5Eset_auto); failures come back as our messages.
@@ -115,9 +116,13 @@ class KinematicsWriter {
   // Creates (or truncates) `path` and writes the attributes and the geometry. "" on success.
   std::string Open(const std::string& path, const std::string& deck, const std::string& title,
                    const KinematicsGeometry& geometry);
-  // Appends one frame: a pose per body and a position per node, then flushes the file.
+  // Appends one frame: a pose per body and a position per node. A reader (or a process
+  // that dies) sees it after the next Flush or Close.
   std::string Append(double time, std::span<const KinematicsPose> X_WB,
                      std::span<const std::array<double, 3>> p_WN = {});
+  // Flushes the file: every appended frame becomes readable, also after a kill. "" on
+  // success.
+  std::string Flush();
   // Closes the file; "" when every write succeeded.
   std::string Close();
 
