@@ -137,10 +137,10 @@ Hid MakeFrameDataset(hid_t loc, const char* name, const std::vector<hsize_t>& in
             std::string("cannot create dataset ") + name));
 }
 
-// Extends a frame dataset to `frames` frames and writes frame `frames - 1` from `data`.
-void AppendFrame(hid_t ds, const char* name, hsize_t frames, const std::vector<hsize_t>& inner,
-                 const double* data) {
-  std::vector<hsize_t> dims = {frames}, start = {frames - 1}, count = {1};
+// Extends a frame dataset to `frames` frames and writes its last `block` frames from `data`.
+void AppendFrames(hid_t ds, const char* name, hsize_t frames, hsize_t block,
+                  const std::vector<hsize_t>& inner, const double* data) {
+  std::vector<hsize_t> dims = {frames}, start = {frames - block}, count = {block};
   hsize_t values = 1;
   for (hsize_t n : inner) {
     dims.push_back(n);
@@ -687,9 +687,37 @@ struct KinematicsWriter::Impl {
   std::string path;
   std::string error;  // the first failure; sticky
   size_t nbody = 0, nnode = 0;
-  size_t frames = 0;
+  size_t frames = 0;  // appended
   double last_time = 0;
+  // The frames appended since the last write to the file, written as one block (one
+  // hyperslab per dataset) at Flush, at Close or when `block_frames` are pending.
+  size_t written = 0;       // frames in the file
+  size_t block_frames = 1;  // at most as many as a chunk of the largest dataset holds
+  std::vector<double> pending_pose, pending_node, pending_time;
+
+  // Writes the pending frames: poses and nodes first, the time last, so that the length of
+  // /frames/time counts complete frames. "" or the sticky error.
+  std::string WritePending();
 };
+
+std::string KinematicsWriter::Impl::WritePending() {
+  if (!error.empty() || written == frames) return error;
+  const hsize_t n = frames, block = frames - written;
+  try {
+    AppendFrames(body_pose.get(), "/frames/body_pose", n, block, {nbody, 7}, pending_pose.data());
+    AppendFrames(node_position.get(), "/frames/node_position", n, block, {nnode, 3},
+                 pending_node.data());
+    AppendFrames(time.get(), "/frames/time", n, block, {}, pending_time.data());
+  } catch (const Failure& f) {
+    error = "cannot write " + path + ": " + f.message;
+    return error;
+  }
+  written = frames;
+  pending_pose.clear();
+  pending_node.clear();
+  pending_time.clear();
+  return "";
+}
 
 KinematicsWriter::KinematicsWriter() : impl_(std::make_unique<Impl>()) {}
 KinematicsWriter::~KinematicsWriter() {
@@ -711,6 +739,14 @@ std::string KinematicsWriter::Open(const std::string& path, const std::string& d
   m.path = path;
   m.nbody = geometry.bodies.size();
   m.nnode = geometry.TotalNodeCount();
+  // A pending block holds at most a chunk of the largest frame dataset (MakeFrameDataset).
+  const hsize_t frame_values =
+      std::max<hsize_t>(7 * std::max<size_t>(m.nbody, 1), 3 * std::max<size_t>(m.nnode, 1));
+  m.block_frames =
+      std::clamp<hsize_t>(kMaxChunkBytes / (frame_values * sizeof(double)), 1, kChunkFrames);
+  m.pending_pose.reserve(7 * m.nbody * m.block_frames);
+  m.pending_node.reserve(3 * m.nnode * m.block_frames);
+  m.pending_time.reserve(m.block_frames);
   SilenceHdf5();
   m.file = File(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, FileAccess().get()));
   if (!m.file.ok()) {
@@ -754,27 +790,21 @@ std::string KinematicsWriter::Append(double time, std::span<const KinematicsPose
                                 m.path + " is not finite or not after the previous frame's");
   }
   if (!m.error.empty()) return m.error;
-  // Poses and nodes first, the time last: the length of /frames/time counts complete frames.
-  try {
-    const hsize_t n = m.frames + 1;
-    AppendFrame(m.body_pose.get(), "/frames/body_pose", n, {m.nbody, 7},
-                reinterpret_cast<const double*>(X_WB.data()));
-    AppendFrame(m.node_position.get(), "/frames/node_position", n, {m.nnode, 3},
-                reinterpret_cast<const double*>(p_WN.data()));
-    AppendFrame(m.time.get(), "/frames/time", n, {}, &time);
-  } catch (const Failure& f) {
-    m.error = "cannot write " + m.path + ": " + f.message;
-    return m.error;
-  }
+  // Into the pending block (room reserved by Open); written when the block is full.
+  const double* pose = reinterpret_cast<const double*>(X_WB.data());
+  const double* node = reinterpret_cast<const double*>(p_WN.data());
+  m.pending_pose.insert(m.pending_pose.end(), pose, pose + 7 * m.nbody);
+  m.pending_node.insert(m.pending_node.end(), node, node + 3 * m.nnode);
+  m.pending_time.push_back(time);
   ++m.frames;
   m.last_time = time;
-  return "";
+  return m.frames - m.written >= m.block_frames ? m.WritePending() : "";
 }
 
 std::string KinematicsWriter::Flush() {
   if (!is_open()) throw std::logic_error("KinematicsWriter::Flush: the writer is not open");
   Impl& m = *impl_;
-  if (!m.error.empty()) return m.error;
+  if (!m.WritePending().empty()) return m.error;
   try {
     Check(H5Fflush(m.file.get(), H5F_SCOPE_LOCAL), "cannot flush", m.path);
   } catch (const Failure& f) {
@@ -787,6 +817,7 @@ std::string KinematicsWriter::Close() {
   if (!impl_) return "";
   Impl& m = *impl_;
   if (m.file.ok()) {
+    m.WritePending();
     m.time.Reset();
     m.body_pose.Reset();
     m.node_position.Reset();

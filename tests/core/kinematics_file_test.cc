@@ -189,6 +189,35 @@ TEST(KinematicsFileTest, ReadableWhileOpenAndAfterDestructionWithoutClose) {
   ExpectSameFrame(r.value->frames[70], 35, Poses(3, 70), Nodes(6, 70));
 }
 
+// Frames are written in blocks of at most a chunk (64 frames of the small geometry, 3 of a
+// 3000-node set), at Flush and at Close: every frame reads back, whatever the boundaries.
+TEST(KinematicsFileTest, FramesReadBackAcrossBlocksFlushesAndClose) {
+  TempDir dir;
+  for (const int nnode : {6, 3000}) {
+    KinematicsGeometry g = SmallGeometry();
+    g.node_sets = {{"/Car/Big_fac", nnode, {}}};
+    const size_t n = static_cast<size_t>(nnode);
+    const std::string path = dir.path() + "/blocks" + std::to_string(nnode) + ".h5";
+    KinematicsWriter w;
+    ASSERT_EQ(w.Open(path, "d.xml", "blocks", g), "");
+    for (int f = 0; f < 140; ++f) {
+      ASSERT_EQ(w.Append(f * 1e-3, Poses(3, f), Nodes(n, f)), "");
+      if (f != 100) continue;
+      ASSERT_EQ(w.Flush(), "");
+      const ReadResult<KinematicsFile> r = ReadKinematicsFile(path);
+      ASSERT_TRUE(r.ok()) << r.error();
+      EXPECT_EQ(r.value->frames.size(), 101u);
+    }
+    EXPECT_EQ(w.frame_count(), 140u);
+    ASSERT_EQ(w.Close(), "");
+    const ReadResult<KinematicsFile> r = ReadKinematicsFile(path);
+    ASSERT_TRUE(r.ok()) << r.error();
+    ASSERT_EQ(r.value->frames.size(), 140u);
+    for (int f : {0, 2, 3, 63, 64, 65, 100, 101, 127, 128, 139})
+      ExpectSameFrame(r.value->frames[f], f * 1e-3, Poses(3, f), Nodes(n, f));
+  }
+}
+
 // A run that dies without closing the file (no destructors, no atexit handlers) can still
 // be read up to its last flushed frame; the frames appended after it are not listed.
 TEST(KinematicsFileTest, AProcessThatDiesKeepsEveryFlushedFrame) {

@@ -3,9 +3,11 @@
 // "Kinematics"). An HDF5 file with the geometry once and, per output frame, the pose of
 // every body in the reference space and the positions of the nodes of deforming surfaces.
 //
-// The writer appends one frame with one hyperslab write per dataset; Flush hands the file's
-// state to the operating system (H5Fflush), so that a run that stops early can be read up
-// to its last flushed frame (a run flushes once a second of wall time and at Close).
+// The writer collects appended frames in memory and writes them in blocks (at most a chunk:
+// one hyperslab write per dataset per block) when a block fills, at Flush and at Close;
+// Flush also hands the file's state to the operating system (H5Fflush), so that a run that
+// stops early can be read up to its last flushed frame (a run flushes once a second of
+// wall time, and closes the file at its end).
 // HDF5 is an implementation detail: no HDF5 type or header appears here, and the library is
 // linked privately. Opening a writer or reading a file turns off HDF5's automatic printing
 // of its error stack for the process (H5Eset_auto); failures come back as our messages.
