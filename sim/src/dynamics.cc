@@ -8,6 +8,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "tree_kernels.h"
+
 namespace manikin::sim {
 
 namespace {
@@ -106,96 +108,111 @@ inline bool IsFree(const Model& m, LinkIndex i, int k) {
 inline bool IsPrescribed(const Model& m, const AbaWorkspace& ws, LinkIndex i) {
   return ws.nv[i] > 0 && m.link_prescribed[i] >= 0;
 }
+// The spatial axis of a prescribed coordinate: the first column of S.
+inline int PrescribedAxis(const Model& m, LinkIndex i) {
+  const int a = PrimitiveAxis(m.link_primitive[i]);
+  return a >= 0 ? a : 0;
+}
 
 // Sizes the workspace (a no-op after the first call) and records the active degrees of
 // freedom of each link (locks are fixed during a call).
 void PrepareAba(const Model& m, const State& s, AbaWorkspace& ws) {
   const int n = m.nlink();
-  ws.IA.resize(n), ws.pA.resize(n), ws.c.resize(n), ws.a.resize(n), ws.U.resize(n);
-  ws.Dinv.resize(n), ws.u.resize(n), ws.U3.resize(n), ws.Dinv3.resize(n), ws.u3.resize(n);
-  ws.L6.resize(n), ws.U1.resize(n), ws.S1.resize(n), ws.D1.resize(n), ws.u1.resize(n);
+  ws.IA.resize(n), ws.pA.resize(n), ws.c.resize(n), ws.a.resize(n);
+  ws.Dinv3.resize(n), ws.u3.resize(n), ws.L6.resize(n), ws.D1.resize(n), ws.u1.resize(n);
   ws.nv.resize(n);
   for (LinkIndex i = 0; i < n; ++i) ws.nv[i] = ActiveNv(m, s, i);
 }
 
 // Pass 1: velocity products c_i = v_i x v_J and the rigid-body terms of every link; the
 // known accelerations of prescribed coordinates go into c (Featherstone section 7.2).
+// A link without active freedom (fixed, locked) has v_J = 0 and so c = 0.
 void AbaVelocityPass(const Model& m, const State& s, const Kinematics& kin,
                      const std::vector<Vector6d>& f_ext, AbaWorkspace& ws) {
   for (LinkIndex i = 0; i < m.nlink(); ++i) {
     const int k = ws.nv[i];
-    Vector6d vJ = Vector6d::Zero();
-    if (IsBall(m, i, k))
-      vJ.head<3>() = s.v.segment<3>(m.link_v[i]);
-    else if (IsFree(m, i, k))
-      vJ = s.v.segment<6>(m.link_v[i]);
-    else if (k)
-      vJ = Subspace(m, i) * s.v.segment(m.link_v[i], k);
-    ws.c[i] = CrossMotion(kin.v_link[i], vJ);
+    const Vector6d& v = kin.v_link[i];
+    if (k) {
+      Vector6d vJ = Vector6d::Zero();
+      AddSubspaceMotion(m.link_primitive[i], k, s.v.data() + m.link_v[i], vJ);
+      ws.c[i] = CrossMotion(v, vJ);
+    } else {
+      ws.c[i].setZero();
+    }
     ws.IA[i] = m.link_inertia[i];
-    ws.pA[i] = CrossForce(kin.v_link[i], m.link_inertia[i] * kin.v_link[i]);
+    ws.pA[i] = CrossForce(v, m.link_inertia[i] * v);
     if (!f_ext.empty()) ws.pA[i] -= f_ext[i];
     if (IsPrescribed(m, ws, i))
-      ws.c[i] += Subspace(m, i).col(0) * m.prescribed[m.link_prescribed[i]].Acceleration(s.time);
+      ws.c[i][PrescribedAxis(m, i)] += m.prescribed[m.link_prescribed[i]].Acceleration(s.time);
   }
 }
 
+// Pass 2 for a spherical primitive. With S = [1; 0] and I^A = [A B; B^T C], U = I^A S is
+// the left block column, D = A, and I^a has only its linear block M = C - B^T A^-1 B, so
+// that I^a c = [0; M c_lin].
+void AbaBallInertia(const Model& m, const Kinematics& kin, const Eigen::VectorXd& tau, LinkIndex i,
+                    AbaWorkspace& ws) {
+  const Matrix6d& IA = ws.IA[i];
+  ws.Dinv3[i] = IA.topLeftCorner<3, 3>().inverse();
+  ws.u3[i] = tau.segment<3>(m.link_v[i]) - ws.pA[i].head<3>();
+  const LinkIndex p = m.link_parent[i];
+  if (p == kWorld) return;
+  const Eigen::Matrix3d B = IA.topRightCorner<3, 3>();
+  const Eigen::Matrix3d M = IA.bottomRightCorner<3, 3>() - B.transpose() * (ws.Dinv3[i] * B);
+  Vector6d pa = ws.pA[i] + IA.leftCols<3>() * (ws.Dinv3[i] * ws.u3[i]);
+  pa.tail<3>() += M * ws.c[i].tail<3>();
+  AddLinearInertiaToParent(kin.X_link_parent[i], M, ws.IA[p]);
+  ws.pA[p] += kin.X_link_parent[i].InverseForce(pa);
+}
+
+// Pass 2 for a revolute or prismatic primitive, S = e_a: U = I^A e_a is a column of I^A,
+// D = I^A_aa and u = tau - p^A_a.
+void AbaAxisInertia(const Model& m, const Kinematics& kin, const Eigen::VectorXd& tau, LinkIndex i,
+                    AbaWorkspace& ws) {
+  const int a = PrimitiveAxis(m.link_primitive[i]);
+  const Matrix6d& IA = ws.IA[i];
+  const auto U = IA.col(a);
+  ws.D1[i] = IA(a, a);
+  ws.u1[i] = tau[m.link_v[i]] - ws.pA[i][a];
+  const LinkIndex p = m.link_parent[i];
+  if (p == kWorld) return;
+  Matrix6d Ia = IA;
+  Ia.noalias() -= (U / ws.D1[i]) * U.transpose();
+  Vector6d pa = ws.pA[i] + U * (ws.u1[i] / ws.D1[i]);
+  pa += Ia * ws.c[i];
+  AddInertiaToParent(kin.X_link_parent[i], Ia, ws.IA[p]);
+  ws.pA[p] += kin.X_link_parent[i].InverseForce(pa);
+}
+
 // Pass 2: articulated inertias and bias forces from the leaves to the roots,
-// p^a = p^A + I^a c + U D^-1 u with I^a = I^A - U D^-1 U^T (Featherstone Table 7.1).
-// Prescribed links are rigid in the articulated-body sense (k = 0).
+// p^a = p^A + I^a c + U D^-1 u with I^a = I^A - U D^-1 U^T (Featherstone Table 7.1), by
+// the kernel of each primitive. Prescribed links are rigid in the articulated-body sense
+// (k = 0).
 void AbaInertiaPass(const Model& m, const Kinematics& kin, const Eigen::VectorXd& tau,
                     AbaWorkspace& ws) {
   for (LinkIndex i = m.nlink() - 1; i >= 0; --i) {
-    const int k = IsPrescribed(m, ws, i) ? 0 : ws.nv[i];
+    const bool prescribed = IsPrescribed(m, ws, i);
+    const int k = prescribed ? 0 : ws.nv[i];
     const LinkIndex p = m.link_parent[i];
-    const Matrix6d& IA = ws.IA[i];
-    const Vector6d& pA = ws.pA[i];
     if (IsBall(m, i, k)) {
-      // With S = [1; 0], I^a has only its linear block M = C - B^T A^-1 B
-      // (I^A = [A B; B^T C]), and I^a c = [0; M c_lin].
-      ws.U3[i] = IA.leftCols<3>();
-      ws.Dinv3[i] = ws.U3[i].topRows<3>().inverse();
-      ws.u3[i] = tau.segment<3>(m.link_v[i]) - pA.head<3>();
-      if (p == kWorld) continue;
-      const Eigen::Matrix3d B = IA.topRightCorner<3, 3>();
-      const Eigen::Matrix3d M = IA.bottomRightCorner<3, 3>() - B.transpose() * (ws.Dinv3[i] * B);
-      Vector6d pa = pA + ws.U3[i] * (ws.Dinv3[i] * ws.u3[i]);
-      pa.tail<3>() += M * ws.c[i].tail<3>();
-      ws.IA[p] += kin.X_link_parent[i].LinearInertiaToParent(M);
-      ws.pA[p] += kin.X_link_parent[i].InverseForce(pa);
-      continue;
-    }
-    if (IsFree(m, i, k)) {
+      AbaBallInertia(m, kin, tau, i, ws);
+    } else if (IsFree(m, i, k)) {
       // With S = 1, I^a = 0 and p^a = tau: the parent (if any) only sees the joint's load.
       // I^A is symmetric positive definite: factored once by a fixed-size Cholesky, solved
       // with one vector in pass 3. (The factor is kept as a plain matrix: a vector of
       // Eigen::LLT objects copies their uninitialised status when it grows.)
-      ws.L6[i] = Eigen::LLT<Matrix6d>(IA).matrixL();
+      ws.L6[i] = Eigen::LLT<Matrix6d>(ws.IA[i]).matrixL();
       if (p != kWorld) ws.pA[p] += kin.X_link_parent[i].InverseForce(tau.segment<6>(m.link_v[i]));
-      continue;
-    }
-    Matrix6d Ia = IA;
-    Vector6d pa = pA;
-    if (k == 1) {
-      ws.S1[i] = Subspace(m, i).col(0);
-      ws.U1[i] = IA * ws.S1[i];
-      ws.D1[i] = ws.S1[i].dot(ws.U1[i]);
-      ws.u1[i] = tau[m.link_v[i]] - ws.S1[i].dot(pA);
-      Ia.noalias() -= (ws.U1[i] / ws.D1[i]) * ws.U1[i].transpose();
-      pa += ws.U1[i] * (ws.u1[i] / ws.D1[i]);
-    } else if (k) {
-      const SubspaceMatrix S = Subspace(m, i);
-      ws.U[i] = IA * S;
-      const SmallMatrix D = S.transpose() * ws.U[i];
-      ws.Dinv[i] = D.inverse();
-      ws.u[i] = tau.segment(m.link_v[i], k) - S.transpose() * pA;
-      Ia -= ws.U[i] * ws.Dinv[i] * ws.U[i].transpose();
-      pa += ws.U[i] * (ws.Dinv[i] * ws.u[i]);
-    }
-    pa += Ia * ws.c[i];
-    if (p != kWorld) {
-      ws.IA[p] += kin.X_link_parent[i].InertiaToParent(Ia);
-      ws.pA[p] += kin.X_link_parent[i].InverseForce(pa);
+    } else if (k == 1) {
+      AbaAxisInertia(m, kin, tau, i, ws);
+    } else if (p != kWorld) {
+      // No active freedom: I^a = I^A and p^a = p^A + I^A c, where c = 0 unless prescribed.
+      if (prescribed) {
+        ws.pA[p] += kin.X_link_parent[i].InverseForce(Vector6d(ws.pA[i] + ws.IA[i] * ws.c[i]));
+      } else {
+        ws.pA[p] += kin.X_link_parent[i].InverseForce(ws.pA[i]);
+      }
+      AddInertiaToParent(kin.X_link_parent[i], ws.IA[i], ws.IA[p]);
     }
   }
 }
@@ -208,26 +225,26 @@ void AbaAccelerationPass(const Model& m, const State& s, const Kinematics& kin,
     const LinkIndex p = m.link_parent[i];
     Vector6d ai = (p == kWorld ? Vector6d::Zero() : kin.X_link_parent[i].Motion(ws.a[p])) + ws.c[i];
     const int k = ws.nv[i];
+    const int iv = m.link_v[i];
     if (IsPrescribed(m, ws, i)) {
-      qdd[m.link_v[i]] = m.prescribed[m.link_prescribed[i]].Acceleration(s.time);
+      qdd[iv] = m.prescribed[m.link_prescribed[i]].Acceleration(s.time);
     } else if (IsBall(m, i, k)) {
-      const Eigen::Vector3d x = ws.Dinv3[i] * (ws.u3[i] - ws.U3[i].transpose() * ai);
-      qdd.segment<3>(m.link_v[i]) = x;
+      // U = I^A S is the left block column of I^A.
+      const Eigen::Vector3d x = ws.Dinv3[i] * (ws.u3[i] - ws.IA[i].leftCols<3>().transpose() * ai);
+      qdd.segment<3>(iv) = x;
       ai.head<3>() += x;
     } else if (IsFree(m, i, k)) {
-      Vector6d x = tau.segment<6>(m.link_v[i]) - ws.pA[i] - ws.IA[i] * ai;
+      Vector6d x = tau.segment<6>(iv) - ws.pA[i] - ws.IA[i] * ai;
       ws.L6[i].triangularView<Eigen::Lower>().solveInPlace(x);
       ws.L6[i].transpose().triangularView<Eigen::Upper>().solveInPlace(x);
-      qdd.segment<6>(m.link_v[i]) = x;
+      qdd.segment<6>(iv) = x;
       ai += x;
     } else if (k == 1) {
-      const double x = (ws.u1[i] - ws.U1[i].dot(ai)) / ws.D1[i];
-      qdd[m.link_v[i]] = x;
-      ai += ws.S1[i] * x;
-    } else if (k) {
-      const SmallVector x = ws.Dinv[i] * (ws.u[i] - ws.U[i].transpose() * ai);
-      qdd.segment(m.link_v[i], k) = x;
-      ai += Subspace(m, i) * x;
+      // U = I^A e_a is column a of I^A.
+      const int a = PrimitiveAxis(m.link_primitive[i]);
+      const double x = (ws.u1[i] - ws.IA[i].col(a).dot(ai)) / ws.D1[i];
+      qdd[iv] = x;
+      ai[a] += x;
     }
     ws.a[i] = ai;
   }

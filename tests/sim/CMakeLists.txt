@@ -4,6 +4,7 @@ add_executable(manikin_sim_tests
   compile_tree_test.cc
   h_ped50el_test.cc
   contact_test.cc
+  dynamics_kernels_test.cc
   dynamics_test.cc
   injury_run_test.cc
   integrate_test.cc

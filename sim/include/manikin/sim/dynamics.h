@@ -35,21 +35,18 @@ void CalcFieldForces(const Model& model, const Kinematics& kin, double time,
 // Workspace of the articulated-body algorithm (per link; only the entries of a link's own
 // primitive kind are used). Sized on first use and reused, so that a step allocates
 // nothing; it lives in the caller's Data (step.h), never in hidden static storage.
+// The kernels of each primitive kind use its constant subspace S by column selection, so
+// U = I^A S is a column block of I^A and is not stored.
 struct AbaWorkspace {
   std::vector<int> nv;             // (nlink) active degrees of freedom
   std::vector<Matrix6d> IA;        // (nlink) articulated inertias
   std::vector<Vector6d> pA, c, a;  // (nlink) bias forces, velocity products,
                                    //   spatial accelerations
-  std::vector<MotionSubspace> U;   // (nlink) U = I^A S, general primitives
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>> Dinv;  // D^-1
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>> u;  // u = tau - S^T p^A
-  // Spherical primitives (S = [1; 0]): fixed-size blocks.
-  std::vector<Eigen::Matrix<double, 6, 3>> U3;
+  // Spherical primitives (S = [1; 0]): D^-1 and u = tau - S^T p^A.
   std::vector<Eigen::Matrix3d> Dinv3;
   std::vector<Eigen::Vector3d> u3;
   std::vector<Matrix6d> L6;  // free primitives: Cholesky factor (lower) of I^A
-  // One-axis primitives (revolute, prismatic): the axis, U, a scalar D and u.
-  std::vector<Vector6d> U1, S1;
+  // One-axis primitives (revolute, prismatic; S = e_axis): the scalars D and u.
   std::vector<double> D1, u1;
 };
 
