@@ -66,13 +66,24 @@ void ForwardKinematics(const Model& m, const State& s, Kinematics& kin) {
   kin.v_link.resize(n);
   for (LinkIndex i = 0; i < n; ++i) {
     const LinkIndex p = m.link_parent[i];
-    kin.X_link_parent[i] =
-        PrimitiveTransform(m.link_primitive[i], s.q.data() + m.link_q[i]) * m.link_X_tree[i];
-    kin.X_link_world[i] =
-        p == kWorld ? kin.X_link_parent[i] : kin.X_link_parent[i] * kin.X_link_world[p];
-    Vector6d v = p == kWorld ? Vector6d::Zero() : kin.X_link_parent[i].Motion(kin.v_link[p]);
-    if (const int k = ActiveNv(m, s, i)) v += Subspace(m, i) * s.v.segment(m.link_v[i], k);
-    kin.v_link[i] = v;
+    const Primitive prim = m.link_primitive[i];
+    // X_link_parent = X_J(q) X_tree, built for the primitive (tree_kernels.h).
+    SpatialTransform& X = kin.X_link_parent[i];
+    ComposeJointTransform(prim, s.q.data() + m.link_q[i], m.link_X_tree[i], X);
+    // X_link_world = X_link_parent X_parent_world, and v = X v_parent + S qd.
+    SpatialTransform& X_W = kin.X_link_world[i];
+    Vector6d& v = kin.v_link[i];
+    if (p == kWorld) {
+      X_W = X;
+      v.setZero();
+    } else {
+      const SpatialTransform& X_PW = kin.X_link_world[p];
+      X_W.E.noalias() = X.E * X_PW.E;
+      X_W.r = X_PW.r;
+      X_W.r.noalias() += X_PW.E.transpose() * X.r;
+      v = X.Motion(kin.v_link[p]);
+    }
+    AddSubspaceMotion(prim, ActiveNv(m, s, i), s.v.data() + m.link_v[i], v);
   }
 }
 
@@ -283,7 +294,7 @@ void GeneralisedForces(const Model& m, const State& s, const Kinematics& kin,
   tau.setZero(m.nv);
   for (LinkIndex i = m.nlink() - 1; i >= 0; --i) {
     if (const int k = ActiveNv(m, s, i))
-      tau.segment(m.link_v[i], k) = Subspace(m, i).transpose() * f[i];
+      SubspaceTransposeForce(m.link_primitive[i], k, f[i], tau.data() + m.link_v[i]);
     if (const LinkIndex p = m.link_parent[i]; p != kWorld)
       f[p] += kin.X_link_parent[i].InverseForce(f[i]);
   }
