@@ -151,7 +151,12 @@ void AbaVelocityPass(const Model& m, const State& s, const Kinematics& kin,
       ws.c[i].setZero();
     }
     ws.IA[i] = m.link_inertia[i];
-    ws.pA[i] = CrossForce(v, m.link_inertia[i] * v);
+    // A link without a body (between the primitives of one joint) has zero inertia.
+    if (m.link_body[i] >= 0) {
+      ws.pA[i] = CrossForce(v, m.link_inertia[i] * v);
+    } else {
+      ws.pA[i].setZero();
+    }
     if (!f_ext.empty()) ws.pA[i] -= f_ext[i];
     if (IsPrescribed(m, ws, i))
       ws.c[i][PrescribedAxis(m, i)] += m.prescribed[m.link_prescribed[i]].Acceleration(s.time);
@@ -187,8 +192,10 @@ void AbaAxisInertia(const Model& m, const Kinematics& kin, const Eigen::VectorXd
   ws.u1[i] = tau[m.link_v[i]] - ws.pA[i][a];
   const LinkIndex p = m.link_parent[i];
   if (p == kWorld) return;
-  Matrix6d Ia = IA;
-  Ia.noalias() -= (U / ws.D1[i]) * U.transpose();
+  // I^a = I^A - (U / D) U^T.
+  const Vector6d U_D = U / ws.D1[i];
+  Matrix6d Ia;
+  for (int col = 0; col < 6; ++col) Ia.col(col) = IA.col(col) - U_D * U[col];
   Vector6d pa = ws.pA[i] + U * (ws.u1[i] / ws.D1[i]);
   pa += Ia * ws.c[i];
   AddInertiaToParent(kin.X_link_parent[i], Ia, ws.IA[p]);

@@ -55,6 +55,8 @@ void IntegratePositions(const Model& m, const Eigen::VectorXd& v, double dt, Eig
   for (LinkIndex i = 0; i < m.nlink(); ++i) {
     const int iq = m.link_q[i], iv = m.link_v[i];
     auto turn = [&](int at, const Eigen::Vector3d& w) {
+      // Not turning (a locked joint, or at rest): the quaternion stays as it is.
+      if (w.isZero(0.0)) return;
       Eigen::Quaterniond Q(q[at], q[at + 1], q[at + 2], q[at + 3]);
       Q = (Q * QuaternionFromRotationVector(w * dt)).normalized();
       q.segment<4>(at) << Q.w(), Q.x(), Q.y(), Q.z();

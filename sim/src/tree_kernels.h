@@ -60,27 +60,48 @@ inline Eigen::Matrix3d CrossColumns(const Eigen::Vector3d& r, const Eigen::Matri
   return out;
 }
 
+// E^T S E for a symmetric S: its upper triangle from T = S E, mirrored (exactly symmetric).
+inline Eigen::Matrix3d RotateSymmetric(const Eigen::Matrix3d& E, const Eigen::Matrix3d& S) {
+  Eigen::Matrix3d T;
+  T.noalias() = S * E;
+  Eigen::Matrix3d out;
+  for (int c = 0; c < 3; ++c) {
+    for (int r = 0; r <= c; ++r) out(r, c) = out(c, r) = E.col(r).dot(T.col(c));
+  }
+  return out;
+}
+
 // I_A += X^T I_B X for X = X_BA = [E 0; -E r~ E] and a symmetric (articulated) inertia
 // I_B = [A B; B^T C]. With the rotated blocks A' = E^T A E, B' = E^T B E, C' = E^T C E and
 // K = B' + r~ C':  X^T I_B X = [A' + r~ B'^T - K r~,  K;  K^T,  C']  (K r~ = -(r~ K^T)^T).
 inline void AddInertiaToParent(const SpatialTransform& X, const Matrix6d& I_B, Matrix6d& I_A) {
   const Eigen::Matrix3d& E = X.E;
-  const Eigen::Matrix3d A = E.transpose() * I_B.topLeftCorner<3, 3>() * E;
-  const Eigen::Matrix3d B = E.transpose() * I_B.topRightCorner<3, 3>() * E;
-  const Eigen::Matrix3d C = E.transpose() * I_B.bottomRightCorner<3, 3>() * E;
+  const Eigen::Matrix3d A = RotateSymmetric(E, I_B.topLeftCorner<3, 3>());
+  const Eigen::Matrix3d C = RotateSymmetric(E, I_B.bottomRightCorner<3, 3>());
+  Eigen::Matrix3d T;
+  T.noalias() = I_B.topRightCorner<3, 3>() * E;
+  Eigen::Matrix3d B;
+  B.noalias() = E.transpose() * T;
+  I_A.bottomRightCorner<3, 3>() += C;
+  if (X.r.isZero(0.0)) {
+    // Frames with one origin (the primitives of one joint): a rotation only.
+    I_A.topLeftCorner<3, 3>() += A;
+    I_A.topRightCorner<3, 3>() += B;
+    I_A.bottomLeftCorner<3, 3>() += B.transpose();
+    return;
+  }
   const Eigen::Matrix3d K = B + CrossColumns(X.r, C);
   I_A.topLeftCorner<3, 3>() +=
       A + CrossColumns(X.r, B.transpose()) + CrossColumns(X.r, K.transpose()).transpose();
   I_A.topRightCorner<3, 3>() += K;
   I_A.bottomLeftCorner<3, 3>() += K.transpose();
-  I_A.bottomRightCorner<3, 3>() += C;
 }
 
 // The same for an inertia with only a linear block, I_B = [0 0; 0 M] (what a spherical
 // primitive passes to its parent): with N = E^T M E, X^T I_B X = [-r~ N r~, r~ N; -N r~, N].
 inline void AddLinearInertiaToParent(const SpatialTransform& X, const Eigen::Matrix3d& M,
                                      Matrix6d& I_A) {
-  const Eigen::Matrix3d N = X.E.transpose() * M * X.E;
+  const Eigen::Matrix3d N = RotateSymmetric(X.E, M);
   const Eigen::Matrix3d rN = CrossColumns(X.r, N);                             // r~ N
   I_A.topLeftCorner<3, 3>() += CrossColumns(X.r, rN.transpose()).transpose();  // -r~ N r~
   I_A.topRightCorner<3, 3>() += rN;
