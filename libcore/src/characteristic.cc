@@ -25,9 +25,12 @@ void Require(bool ok, const char* field, double value, const char* rule) {
   }
 }
 
-// f(d) of an optional function, `absent` when there is none.
-double ValueOr(const std::optional<PiecewiseLinear>& f, double x, double absent) {
-  return f ? f->Evaluate(x) : absent;
+// f(d) of an optional function, `absent` when there is none; the table search starts at
+// *segment when there is a record of it.
+double ValueOr(const std::optional<PiecewiseLinear>& f, double x, double absent,
+               uint32_t* segment = nullptr) {
+  if (!f) return absent;
+  return segment ? f->Evaluate(x, *segment) : f->Evaluate(x);
 }
 
 }  // namespace
@@ -58,9 +61,13 @@ void ValidateCharacteristic(const LoadCharacteristic& c) {
           c.friction_velocity, "finite and > 0");
 }
 
-double CalcElasticLoad(const LoadCharacteristic& c, const HysteresisState& state,
-                       double deflection) {
-  const double f_d = ValueOr(c.load_function, deflection, 0.0);  // [N | N*m]
+namespace {
+
+// CalcElasticLoad, with the segment records of `seg` when it is not null.
+double ElasticLoad(const LoadCharacteristic& c, const HysteresisState& state, double deflection,
+                   CharacteristicSegments* seg) {
+  const double f_d =
+      ValueOr(c.load_function, deflection, 0.0, seg ? &seg->load : nullptr);  // [N | N*m]
   if (c.hysteresis_model == HysteresisModel::kNone) return f_d;
 
   // Work on the side of d mirrored to positive values: x = |d|, phi(x) = sign * f(sign * x),
@@ -74,7 +81,8 @@ double CalcElasticLoad(const LoadCharacteristic& c, const HysteresisState& state
   // curve.
   if (x >= x_m || x_m <= c.elastic_limit) return f_d;
   // Where the loading curve does not resist at the extreme there is nothing to unload.
-  const double phi_m = sign * ValueOr(c.load_function, sign * x_m, 0.0);  // [N | N*m]
+  const double phi_m =
+      sign * ValueOr(c.load_function, sign * x_m, 0.0, seg ? &seg->load_extreme : nullptr);
   if (!(phi_m > 0.0)) return f_d;
 
   // Unloading slope, at least the secant slope of the loading curve at the extreme.
@@ -90,15 +98,21 @@ double CalcElasticLoad(const LoadCharacteristic& c, const HysteresisState& state
   }
 
   // The unload function where the unloading curve has reached it.
-  if (c.unload_function) u = std::max(u, sign * c.unload_function->Evaluate(deflection));
+  if (c.unload_function) {
+    const double g = seg ? c.unload_function->Evaluate(deflection, seg->unload)
+                         : c.unload_function->Evaluate(deflection);  // [N | N*m]
+    u = std::max(u, sign * g);
+  }
 
   // Between zero and the loading curve.
   u = std::min(std::max(u, 0.0), phi_x);
   return sign * u;
 }
 
-CharacteristicLoad Evaluate(const LoadCharacteristic& c, HysteresisState& state, double deflection,
-                            double deflection_rate) {
+// Evaluate, with the segment records of `seg` when it is not null.
+CharacteristicLoad EvaluateLoad(const LoadCharacteristic& c, HysteresisState& state,
+                                double deflection, double deflection_rate,
+                                CharacteristicSegments* seg) {
   // Validated once where the characteristic was made (the solver's compiler); checked
   // here only as an invariant of Debug builds. A non-finite deflection or rate gives a
   // non-finite load, which the caller detects (the solver stops the run and reports it).
@@ -111,12 +125,15 @@ CharacteristicLoad Evaluate(const LoadCharacteristic& c, HysteresisState& state,
 
   CharacteristicLoad load;
   // Elastic part through the hysteresis model.
-  load.elastic = CalcElasticLoad(c, state, deflection);
+  load.elastic = ElasticLoad(c, state, deflection, seg);
 
   // Damping: linear plus the velocity function, amplified by the deflection function.
   const double damping = c.damping_coefficient * deflection_rate +
-                         ValueOr(c.damping_velocity_function, deflection_rate, 0.0);  // [N | N*m]
-  load.damping = ValueOr(c.damping_amplification_function, deflection, 1.0) * damping;
+                         ValueOr(c.damping_velocity_function, deflection_rate, 0.0,
+                                 seg ? &seg->damping_velocity : nullptr);  // [N | N*m]
+  load.damping = ValueOr(c.damping_amplification_function, deflection, 1.0,
+                         seg ? &seg->damping_amplification : nullptr) *
+                 damping;
 
   // Regularised Coulomb friction (most characteristics have none: no tanh for them).
   load.friction = c.friction_load > 0.0
@@ -125,6 +142,23 @@ CharacteristicLoad Evaluate(const LoadCharacteristic& c, HysteresisState& state,
 
   load.total = load.elastic + load.damping + load.friction;
   return load;
+}
+
+}  // namespace
+
+double CalcElasticLoad(const LoadCharacteristic& c, const HysteresisState& state,
+                       double deflection) {
+  return ElasticLoad(c, state, deflection, nullptr);
+}
+
+CharacteristicLoad Evaluate(const LoadCharacteristic& c, HysteresisState& state, double deflection,
+                            double deflection_rate) {
+  return EvaluateLoad(c, state, deflection, deflection_rate, nullptr);
+}
+
+CharacteristicLoad Evaluate(const LoadCharacteristic& c, HysteresisState& state, double deflection,
+                            double deflection_rate, CharacteristicSegments& segments) {
+  return EvaluateLoad(c, state, deflection, deflection_rate, &segments);
 }
 
 }  // namespace manikin

@@ -65,7 +65,9 @@ PiecewiseLinear::PiecewiseLinear(std::vector<double> x, std::vector<double> y, F
            ", y_offset = " + NumberText(scale_.y_offset));
   }
 
-  // Segment slopes, once.
+  // Segment slopes and whether the scale is the identity, once.
+  unscaled_ = scale_.x_scale == 1.0 && scale_.x_offset == 0.0 && scale_.y_scale == 1.0 &&
+              scale_.y_offset == 0.0;
   slope_.resize(x_.size() - 1);
   for (size_t i = 0; i + 1 < x_.size(); ++i) {
     slope_[i] = (y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]);
@@ -82,6 +84,19 @@ size_t PiecewiseLinear::Segment(double u) const {
   return std::clamp<size_t>(after == 0 ? 0 : after - 1, 0, x_.size() - 2);
 }
 
+size_t PiecewiseLinear::SegmentFrom(double u, size_t hint) const {
+  // Segment i holds u when x_i <= u < x_i+1, the first one also for u before the table
+  // (Segment's rule for u below the last point; a NaN is held by none).
+  const size_t last = x_.size() - 2;
+  const size_t i = std::min(hint, last);
+  auto holds = [&](size_t k) { return (k == 0 || x_[k] <= u) && u < x_[k + 1]; };
+  if (holds(i)) return i;
+  if (i < last && holds(i + 1)) return i + 1;
+  if (i > 0 && holds(i - 1)) return i - 1;
+  // Further away: the binary search.
+  return Segment(u);
+}
+
 double PiecewiseLinear::TableValue(double u) const {
   // One point: a constant.
   if (x_.size() == 1) return y_[0];
@@ -89,8 +104,7 @@ double PiecewiseLinear::TableValue(double u) const {
   // value there is exact.
   if (u >= x_.back()) return y_.back() + slope_.back() * (u - x_.back());
   // Inside the table and before it: the segment's left point plus its slope.
-  const size_t i = Segment(u);
-  return y_[i] + slope_[i] * (u - x_[i]);
+  return TableValueAt(u, Segment(u));
 }
 
 double PiecewiseLinear::TableSlope(double u) const {
@@ -100,12 +114,26 @@ double PiecewiseLinear::TableSlope(double u) const {
 
 double PiecewiseLinear::Evaluate(double x) const {
   // Most functions are used unscaled: skip the division (the result is the same).
-  if (scale_.x_scale == 1.0 && scale_.x_offset == 0.0 && scale_.y_scale == 1.0 &&
-      scale_.y_offset == 0.0) {
-    return TableValue(x);
-  }
+  if (unscaled_) return TableValue(x);
   const double u = x / scale_.x_scale - scale_.x_offset;
   return scale_.y_scale * TableValue(u) + scale_.y_offset;
+}
+
+double PiecewiseLinear::Evaluate(double x, uint32_t& segment) const {
+  // TableValue(u) with the search started at `segment`, through the same scale as Evaluate.
+  const double u = unscaled_ ? x : x / scale_.x_scale - scale_.x_offset;
+  double f = 0.0;
+  if (x_.size() == 1) {
+    f = y_[0];
+  } else if (u >= x_.back()) {
+    segment = static_cast<uint32_t>(x_.size() - 2);
+    f = y_.back() + slope_.back() * (u - x_.back());
+  } else {
+    const size_t i = SegmentFrom(u, segment);
+    segment = static_cast<uint32_t>(i);
+    f = TableValueAt(u, i);
+  }
+  return unscaled_ ? f : scale_.y_scale * f + scale_.y_offset;
 }
 
 double PiecewiseLinear::Slope(double x) const {

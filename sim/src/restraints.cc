@@ -119,8 +119,9 @@ void CalcCardanCoordinates(const Kinematics& kin, const Restraint& r, RestraintG
 
 // FLEX_TORS: bending (angle between the z axes) and torsion (the twist about z of the
 // swing-twist split of R_12), with the bending direction factor.
-void CalcFlexTorsCoordinates(const Kinematics& kin, const Restraint& r, RestraintGeometry& g,
-                             std::vector<double>& x, std::vector<double>& xd) {
+void CalcFlexTorsCoordinates(const Kinematics& kin, const Restraint& r, uint32_t& segment,
+                             RestraintGeometry& g, std::vector<double>& x,
+                             std::vector<double>& xd) {
   g.rel = CalcRelative(kin, r);
   const Relative& rel = g.rel;
   const Eigen::Vector3d z1 = rel.m1.R_WF.col(2);
@@ -133,7 +134,8 @@ void CalcFlexTorsCoordinates(const Kinematics& kin, const Restraint& r, Restrain
   // Bending direction: where z2 tilts to, in frame-1 axes.
   const Eigen::Vector3d z2_1 = rel.m1.R_WF.transpose() * g.z2_W;
   const double direction = std::atan2(z2_1.y(), z2_1.x());
-  if (r.bending_direction_scale) g.bend_scale = r.bending_direction_scale->Evaluate(direction);
+  if (r.bending_direction_scale)
+    g.bend_scale = r.bending_direction_scale->Evaluate(direction, segment);
   const Eigen::Quaterniond q12(rel.R_12);
   const double twist = 2.0 * std::atan2(q12.z(), q12.w());
   const double torsion = std::remainder(twist, 2.0 * M_PI);
@@ -142,9 +144,10 @@ void CalcFlexTorsCoordinates(const Kinematics& kin, const Restraint& r, Restrain
 }
 
 // The coordinates one restraint's components read (`x`) and their rates (`xd`).
-void CalcRestraintCoordinates(const Model& m, const State& s, const Kinematics& kin,
-                              const Restraint& r, RestraintGeometry& g, std::vector<double>& x,
-                              std::vector<double>& xd) {
+void CalcRestraintCoordinates(const Model& m, const State& s, const Kinematics& kin, size_t ri,
+                              RestraintGeometry& g, std::vector<double>& x, std::vector<double>& xd,
+                              ElementLoads& loads) {
+  const Restraint& r = m.restraints[ri];
   switch (r.kind) {
     case RestraintKind::kJoint:
       CalcJointDofs(m, s.q, s.v, r.joint, x, &xd);
@@ -155,7 +158,7 @@ void CalcRestraintCoordinates(const Model& m, const State& s, const Kinematics& 
       CalcCardanCoordinates(kin, r, g, x, xd);
       break;
     case RestraintKind::kFlexTors:
-      CalcFlexTorsCoordinates(kin, r, g, x, xd);
+      CalcFlexTorsCoordinates(kin, r, loads.restraint_direction_segment[ri], g, x, xd);
       break;
     case RestraintKind::kKelvin: {
       g.kelvin_a = CalcFrameMotion(kin, r.frame1);
@@ -184,8 +187,8 @@ void CalcComponentLoads(const Model& m, const State& s, size_t ri, const Restrai
     res.deflection = x[c.dof];
     res.rate = xd[c.dof];
     HysteresisState h = loads.hysteresis[c.hysteresis];
-    CharacteristicLoad l =
-        Evaluate(m.characteristics[c.characteristic], h, res.deflection, res.rate);
+    CharacteristicLoad l = Evaluate(m.characteristics[c.characteristic], h, res.deflection,
+                                    res.rate, loads.restraint_segments[ci]);
     loads.hysteresis[c.hysteresis] = h;
     if (r.kind == RestraintKind::kFlexTors && c.dof == 0) {
       l.total += (g.bend_scale - 1.0) * l.elastic;
@@ -252,13 +255,14 @@ void ApplyRestraintLoads(const Model& m, const State& s, const Kinematics& kin, 
 void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin,
                         ElementLoads& loads) {
   loads.component.resize(m.restraint_components.size());
+  loads.restraint_segments.resize(m.restraint_components.size());
+  loads.restraint_direction_segment.resize(m.restraints.size());
   // The coordinates the components read, their rates and loads: reused across restraints
   // and evaluations (ElementLoads' workspace).
   std::vector<double>&x = loads.restraint_x, &xd = loads.restraint_xd, &Q = loads.restraint_Q;
   for (size_t ri = 0; ri < m.restraints.size(); ++ri) {
-    const Restraint& r = m.restraints[ri];
     RestraintGeometry g;
-    CalcRestraintCoordinates(m, s, kin, r, g, x, xd);
+    CalcRestraintCoordinates(m, s, kin, ri, g, x, xd, loads);
     CalcComponentLoads(m, s, ri, g, x, xd, Q, loads);
     ApplyRestraintLoads(m, s, kin, ri, g, Q, loads);
   }

@@ -307,6 +307,38 @@ TEST(CharacteristicTest, StateCarriesAllHistory) {
   }
 }
 
+// With a segment record the loads are those of fresh lookups, bit for bit, part by part:
+// every function in use (load at the deflection and at the extreme, unload, damping
+// velocity and amplification) along a growing oscillation through both signs that moves
+// within segments, across them and beyond both ends of the tables.
+TEST(CharacteristicTest, SegmentRecordGivesTheSameLoads) {
+  for (HysteresisModel model :
+       {HysteresisModel::kNone, HysteresisModel::kModel1, HysteresisModel::kModel2}) {
+    LoadCharacteristic c = Hysteretic(Stiffening(), model, 2e5);
+    c.unload_function = PiecewiseLinear({0.0, 0.02, 0.05}, {0.0, 0.0, 800.0});
+    c.damping_velocity_function = PiecewiseLinear({-0.5, 0.0, 0.3}, {-20.0, 0.0, 9.0});
+    c.damping_amplification_function = PiecewiseLinear({-0.03, 0.0, 0.03}, {2.0, 1.0, 3.0});
+    c.damping_coefficient = 50.0;
+    HysteresisState fresh, recorded;
+    CharacteristicSegments segments;
+    for (int i = 0; i < 5000; ++i) {
+      const double t = 1e-4 * i;  // [s]
+      const double d = 0.14 * t * std::sin(60.0 * t) + 0.005 * t;
+      const double v = 0.14 * std::sin(60.0 * t) + 8.4 * t * std::cos(60.0 * t) + 0.005;
+      const CharacteristicLoad a = Evaluate(c, fresh, d, v);
+      const CharacteristicLoad b = Evaluate(c, recorded, d, v, segments);
+      ASSERT_EQ(a.elastic, b.elastic) << "t = " << t;
+      ASSERT_EQ(a.damping, b.damping) << "t = " << t;
+      ASSERT_EQ(a.total, b.total) << "t = " << t;
+      ASSERT_EQ(fresh.max_deflection, recorded.max_deflection);
+      ASSERT_EQ(fresh.min_deflection, recorded.min_deflection);
+    }
+    // The path went beyond the tables on both sides (the records saw both end segments).
+    EXPECT_GT(fresh.max_deflection, 0.05);
+    EXPECT_LT(fresh.min_deflection, -0.05);
+  }
+}
+
 // Out-of-range numbers are API misuse, found by ValidateCharacteristic (once, where the
 // characteristic is made); a non-finite deflection gives a non-finite load, not a throw.
 TEST(CharacteristicTest, BadDataIsFoundByValidation) {

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
+#include <vector>
 
 #include "manikin/core/deck_index.h"
 #include "test_util.h"
@@ -95,6 +98,51 @@ TEST(FunctionTest, ComposedScalesEqualSuccessiveScaling) {
         outer.y_scale * g.Evaluate(x / outer.x_scale - outer.x_offset) + outer.y_offset;
     EXPECT_NEAR(h.Evaluate(x), by_hand, 1e-12 * (1.0 + std::abs(by_hand))) << "x = " << x;
   }
+}
+
+// The segment record: every lookup started from it gives the value of a fresh lookup, bit
+// for bit, and leaves the segment that holds the argument.
+TEST(FunctionTest, SegmentRecordGivesTheFreshLookupsValues) {
+  // Five points (four segments), used plain and scaled.
+  const std::vector<double> x{-2.0, -0.5, 0.0, 1.0, 4.0}, y{3.0, -1.0, 0.5, 2.0, -6.0};
+  for (const FunctionScale& scale :
+       {FunctionScale{},
+        FunctionScale{.x_scale = 0.001, .y_scale = 3.0, .x_offset = 0.5, .y_offset = -2.0}}) {
+    const PiecewiseLinear f(x, y, scale);
+    // Arguments in table units: beyond both ends, at every point, just either side of
+    // every point, and inside every segment.
+    std::vector<double> u{-1e6, -7.0, -2.0000001, 4.0000001, 9.0, 1e9};
+    for (double xi : x) {
+      u.insert(u.end(), {xi, std::nextafter(xi, -1e300), std::nextafter(xi, 1e300)});
+    }
+    for (size_t i = 0; i + 1 < x.size(); ++i) u.push_back(0.5 * (x[i] + x[i + 1]));
+    std::vector<double> args;
+    for (double ui : u) args.push_back((ui + scale.x_offset) * scale.x_scale);
+    // Forwards, backwards, and jumping about: one record through every sequence; from every
+    // starting record, including one beyond the table's segments.
+    std::vector<double> back(args.rbegin(), args.rend()), jumps;
+    for (size_t i = 0; i < args.size(); ++i) jumps.push_back(args[(7 * i) % args.size()]);
+    std::sort(args.begin(), args.end());
+    std::sort(back.rbegin(), back.rend());
+    for (const std::vector<double>* seq : {&args, &back, &jumps}) {
+      for (uint32_t start : {0u, 1u, 2u, 3u, 99u}) {
+        uint32_t segment = start;
+        for (double a : *seq) {
+          const double fresh = f.Evaluate(a);
+          EXPECT_EQ(f.Evaluate(a, segment), fresh) << "x = " << a << ", from " << start;
+          EXPECT_LE(segment, 3u);
+          // The record is the segment that holds the argument (0 before, 3 beyond).
+          const double ua = a / scale.x_scale - scale.x_offset;
+          const uint32_t expected = ua < x[1] ? 0 : ua < x[2] ? 1 : ua < x[3] ? 2 : 3;
+          EXPECT_EQ(segment, expected) << "x = " << a;
+        }
+      }
+    }
+  }
+  // A one-point table is the constant whatever the record, and a NaN stays a NaN.
+  uint32_t segment = 5;
+  EXPECT_EQ(PiecewiseLinear::Constant(2.5).Evaluate(1.0, segment), 2.5);
+  EXPECT_TRUE(std::isnan(PiecewiseLinear(x, y).Evaluate(std::nan(""), segment)));
 }
 
 // Misuse of the constructor throws, naming the problem.

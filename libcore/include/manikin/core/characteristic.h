@@ -36,6 +36,7 @@
 //   |d_m| <= ELAS_LIMIT, or where f_m does not resist (f_m has not the sign of d_m), the
 //   characteristic is elastic: elastic = f(d).
 
+#include <cstdint>
 #include <optional>
 
 #include "manikin/core/function.h"
@@ -85,6 +86,18 @@ struct HysteresisState {
   double min_deflection = 0.0;  // [m | rad] <= 0, the most negative deflection reached so far
 };
 
+// Where the table searches of one characteristic in use ended last time, one record per
+// function argument (PiecewiseLinear::Evaluate with a segment): kept by the caller next to
+// the HysteresisState of the use (the solver keeps them in its Data, not in State), a
+// fresh record is all zeros. It only shortens the searches and never changes a value.
+struct CharacteristicSegments {
+  uint32_t load = 0;                   // f at the deflection
+  uint32_t load_extreme = 0;           // f at the extreme of the deflection's side
+  uint32_t unload = 0;                 // g at the deflection
+  uint32_t damping_velocity = 0;       // h at the deflection rate
+  uint32_t damping_amplification = 0;  // a at the deflection
+};
+
 // The load carried by a characteristic, by part (see the sign convention above).
 struct CharacteristicLoad {
   double elastic = 0.0;   // [N | N*m] load function through the hysteresis model
@@ -101,6 +114,11 @@ struct CharacteristicLoad {
 // gives non-finite loads and never throws; the caller detects them.
 CharacteristicLoad Evaluate(const LoadCharacteristic& characteristic, HysteresisState& state,
                             double deflection, double deflection_rate);
+// The same loads, bit for bit, with the table searches started from (and leaving their
+// segments in) `segments`, the record of this use of the characteristic.
+CharacteristicLoad Evaluate(const LoadCharacteristic& characteristic, HysteresisState& state,
+                            double deflection, double deflection_rate,
+                            CharacteristicSegments& segments);
 
 // The elastic part alone at deflection d for a state that already includes d (no update);
 // CalcElasticLoad(c, s, d) == Evaluate(c, s, d, v).elastic after the update.

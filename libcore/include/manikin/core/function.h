@@ -21,6 +21,7 @@
 // not be zero.
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -59,6 +60,13 @@ class PiecewiseLinear {
 
   // y(x), interpolated inside the table and extrapolated linearly outside it.
   double Evaluate(double x) const;
+  // The same y(x), bit for bit, with the table search started at `segment`: the caller's
+  // record of the segment this function used last (0 for a fresh one, any value is safe),
+  // left at the segment used now. While x moves within a segment or into its neighbour
+  // the lookup is O(1); otherwise it is the binary search of Evaluate(x). A step loop keeps
+  // one record per use of a function (next to its state), so that repeated evaluations at
+  // slowly moving arguments skip the search.
+  double Evaluate(double x, uint32_t& segment) const;
   // dy/dx at x: Y_SCALE / X_SCALE times the slope of the table segment that holds
   // u = x / X_SCALE - X_OFFSET. At a table point the segment to the right of it (in u) is
   // used; before the first point the first segment and from the last point on the last
@@ -78,14 +86,18 @@ class PiecewiseLinear {
  private:
   // Index of the segment [x_i, x_i+1] used at table abscissa u (0 for a one-point table).
   size_t Segment(double u) const;
-  // The table function f(u) and its slope, without scale.
+  // The segment Segment(u) would give, checking `hint` and its neighbours first.
+  size_t SegmentFrom(double u, size_t hint) const;
+  // The table function f(u) and its slope, without scale; the first at segment `i`.
   double TableValue(double u) const;
+  double TableValueAt(double u, size_t i) const { return y_[i] + slope_[i] * (u - x_[i]); }
   double TableSlope(double u) const;
 
   std::vector<double> x_;      // [table abscissa unit] (n), strictly increasing
   std::vector<double> y_;      // [table ordinate unit] (n)
   std::vector<double> slope_;  // [ordinate per abscissa unit] (n - 1) segment slopes
   FunctionScale scale_;
+  bool unscaled_ = true;  // the scale is the identity: Evaluate skips it
 };
 
 // Builds a function from the rows of an XY_PAIR table. `what` names the function in

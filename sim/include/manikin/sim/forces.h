@@ -61,6 +61,11 @@ struct ElementLoads {
   // Workspace of CalcRestraintLoads (at most six entries): one restraint's coordinates
   // [m | rad], their rates [m/s | rad/s] and the generalised loads [N | N*m].
   std::vector<double> restraint_x, restraint_xd, restraint_Q;
+  // Where each restraint component's table searches ended (ncomponent), and each FLEX_TORS
+  // bending direction function's (nrestraint): kept from evaluation to evaluation so that
+  // the lookups at slowly moving deflections are O(1). They never change a value.
+  std::vector<CharacteristicSegments> restraint_segments;
+  std::vector<uint32_t> restraint_direction_segment;
 };
 
 // A surface placed in the reference space for this evaluation (the member of its kind).
