@@ -312,6 +312,9 @@ void Compiler::Restraints() {
       if (!ok) continue;
       r.frame1 = JointFrame(r.joint, false);
       r.frame2 = JointFrame(r.joint, true);
+      const Primitive p = model_.link_primitive[model_.joint_first_link[r.joint]];
+      r.on_ball_joint = model_.joint_nlinks[r.joint] == 1 &&
+                        (p == Primitive::kSpherical || p == Primitive::kFree);
       for (ElementIndex c : ix_.at(e).children) {
         const Node& cn = *ix_.at(c).node;
         if (cn.name != "COMP_SIX_DOF") continue;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "manikin/core/assert.h"
 #include "manikin/core/rotation.h"
 
 namespace manikin::sim {
@@ -129,19 +130,35 @@ struct BallAngles {
   Eigen::Matrix3d E_inv_T;
 };
 
-BallAngles CalcBallAngles(const double* q_rot, const double* omega) {
+BallAngles CalcBallAngles(const double* q_rot, const double* omega,
+                          JointBallMap* load_map = nullptr) {
   BallAngles b;
   b.R = QuaternionMatrix(q_rot);
   b.w = b.R * Eigen::Map<const Eigen::Vector3d>(omega);
-  CardanAnglesAndLoadMap(b.R, 1e-9, b.phi, b.E_inv_T);
+  if (load_map) {
+    // The load map first: unless it is guarded it equals the rates' map (the same closed
+    // form of the same entries of R, no clamp in either), which is then not computed again.
+    load_map->R = b.R;
+    load_map->guarded = CardanAnglesAndLoadMap(b.R, kJointLoadMinDet, b.phi, load_map->E_inv_T);
+    if (load_map->guarded)
+      CardanAnglesAndLoadMap(b.R, 1e-9, b.phi, b.E_inv_T);
+    else
+      b.E_inv_T = load_map->E_inv_T;
+  } else {
+    CardanAnglesAndLoadMap(b.R, 1e-9, b.phi, b.E_inv_T);
+  }
   b.phi_dot = b.E_inv_T.transpose() * b.w;
   return b;
 }
 
 }  // namespace
 
-void CalcJointDofs(const Model& m, const Eigen::VectorXd& q, const Eigen::VectorXd& v, JointIndex j,
-                   std::vector<double>& values, std::vector<double>* rates) {
+namespace {
+
+// CalcJointDofs, filling `ball` when it is not null.
+void JointDofs(const Model& m, const Eigen::VectorXd& q, const Eigen::VectorXd& v, JointIndex j,
+               std::vector<double>& values, std::vector<double>* rates, JointBallMap* ball) {
+  if (ball) ball->link = -1;
   const size_t n = static_cast<size_t>(m.joint_ndof[j]);
   values.assign(n, 0.0);
   if (rates) rates->assign(n, 0.0);
@@ -160,7 +177,8 @@ void CalcJointDofs(const Model& m, const Eigen::VectorXd& q, const Eigen::Vector
       return;
     }
     const bool free = p == Primitive::kFree;
-    const BallAngles b = CalcBallAngles(ql + (free ? 3 : 0), vl);
+    const BallAngles b = CalcBallAngles(ql + (free ? 3 : 0), vl, ball);
+    if (ball) ball->link = l;
     const int r0 = free ? 3 : 0;
     for (int k = 0; k < 3; ++k) set(dof[r0 + k], b.phi[k], b.phi_dot[k]);
     if (free) {
@@ -168,6 +186,18 @@ void CalcJointDofs(const Model& m, const Eigen::VectorXd& q, const Eigen::Vector
       for (int k = 0; k < 3; ++k) set(dof[k], ql[k], d_dot[k]);
     }
   });
+}
+
+}  // namespace
+
+void CalcJointDofs(const Model& m, const Eigen::VectorXd& q, const Eigen::VectorXd& v, JointIndex j,
+                   std::vector<double>& values, std::vector<double>* rates) {
+  JointDofs(m, q, v, j, values, rates, nullptr);
+}
+
+void CalcJointDofs(const Model& m, const Eigen::VectorXd& q, const Eigen::VectorXd& v, JointIndex j,
+                   std::vector<double>& values, std::vector<double>& rates, JointBallMap& ball) {
+  JointDofs(m, q, v, j, values, &rates, &ball);
 }
 
 void CalcJointDofAccelerations(const Model& m, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
@@ -214,6 +244,39 @@ void CalcJointDofAccelerations(const Model& m, const Eigen::VectorXd& q, const E
   });
 }
 
+namespace {
+
+// The generalised forces of the loads Qr on the angles and Qd on the translations of a
+// ball primitive at velocity index iv with rotation R and load map E_inv_T.
+void AddBallLoads(const Eigen::Matrix3d& R, const Eigen::Matrix3d& E_inv_T, bool free, int iv,
+                  const Eigen::Vector3d& Qr, const Eigen::Vector3d& Qd, Eigen::VectorXd& tau) {
+  // tau . v_link = Q . dphi/dt with dphi/dt = E^-1 R v_link.
+  tau.segment<3>(iv) += R.transpose() * (E_inv_T * Qr);
+  if (free) tau.segment<3>(iv + 3) += R.transpose() * Qd;
+}
+
+}  // namespace
+
+void AddJointDofLoads(const Model& m, const JointBallMap& ball, JointIndex j, const double* Q,
+                      Eigen::VectorXd& tau) {
+  auto load = [&](int dof) { return dof < 0 ? 0.0 : Q[dof]; };
+  ForEachPrimitive(m, j, [&](LinkIndex l, const std::array<int, 6>& dof) {
+    const Primitive p = m.link_primitive[l];
+    const int iv = m.link_v[l];
+    if (p == Primitive::kFixed) return;
+    if (p != Primitive::kSpherical && p != Primitive::kFree) {
+      tau[iv] += load(dof[0]);
+      return;
+    }
+    MANIKIN_ASSERT(ball.link == l, "AddJointDofLoads: the ball map is not of this joint");
+    const bool free = p == Primitive::kFree;
+    const int r0 = free ? 3 : 0;
+    AddBallLoads(ball.R, ball.E_inv_T, free, iv,
+                 Eigen::Vector3d(load(dof[r0]), load(dof[r0 + 1]), load(dof[r0 + 2])),
+                 Eigen::Vector3d(load(dof[0]), load(dof[1]), load(dof[2])), tau);
+  });
+}
+
 void AddJointDofLoads(const Model& m, const Eigen::VectorXd& q, JointIndex j, const double* Q,
                       Eigen::VectorXd& tau) {
   auto load = [&](int dof) { return dof < 0 ? 0.0 : Q[dof]; };
@@ -230,15 +293,11 @@ void AddJointDofLoads(const Model& m, const Eigen::VectorXd& q, JointIndex j, co
     const Eigen::Matrix3d R = QuaternionMatrix(ql + (free ? 3 : 0));
     const std::array<double, 3> a = SuccessiveAngles(R, {0, 1, 2});
     Eigen::Matrix3d E_inv_T;
-    CardanLoadMap(Eigen::Vector3d(a[0], a[1], a[2]), 1e-2, E_inv_T);
+    CardanLoadMap(Eigen::Vector3d(a[0], a[1], a[2]), kJointLoadMinDet, E_inv_T);
     const int r0 = free ? 3 : 0;
-    const Eigen::Vector3d Qr(load(dof[r0]), load(dof[r0 + 1]), load(dof[r0 + 2]));
-    // tau . v_link = Q . dphi/dt with dphi/dt = E^-1 R v_link.
-    tau.segment<3>(iv) += R.transpose() * (E_inv_T * Qr);
-    if (free) {
-      const Eigen::Vector3d Qd(load(dof[0]), load(dof[1]), load(dof[2]));
-      tau.segment<3>(iv + 3) += R.transpose() * Qd;
-    }
+    AddBallLoads(R, E_inv_T, free, iv,
+                 Eigen::Vector3d(load(dof[r0]), load(dof[r0 + 1]), load(dof[r0 + 2])),
+                 Eigen::Vector3d(load(dof[0]), load(dof[1]), load(dof[2])), tau);
   });
 }
 

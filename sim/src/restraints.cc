@@ -90,6 +90,7 @@ struct RestraintGeometry {
   Eigen::Vector3d kelvin_u_W = Eigen::Vector3d::Zero();
   FrameMotion kelvin_a, kelvin_b;
   double bend_scale = 1.0;  // [-] FLEX_TORS bending direction factor
+  JointBallMap ball;        // JOINT and SIX_DOF on a ball joint: its rotation and load map
 };
 
 // CARDAN, SIX_DOF and POINT: Cardan angles of frame 2 relative to frame 1 and their rates,
@@ -115,6 +116,29 @@ void CalcCardanCoordinates(const Kinematics& kin, const Restraint& r, RestraintG
     x = {rel.d_1[0], rel.d_1[1], rel.d_1[2], phi[0], phi[1], phi[2]};
     xd = {rel.d_dot_1[0], rel.d_dot_1[1], rel.d_dot_1[2], phi_dot[0], phi_dot[1], phi_dot[2]};
   }
+}
+
+// SIX_DOF on a joint of one spherical or free primitive, whose frames are the joint's: the
+// coordinates are the joint's own degrees of freedom, computed once from its q and v (the
+// same relative motion CalcRelative takes from the two frames' kinematics), translations
+// zero for a spherical joint; the load map needs only frame 1's axes and frame 2's origin.
+void CalcBallJointCoordinates(const Model& m, const State& s, const Kinematics& kin,
+                              const Restraint& r, RestraintGeometry& g, std::vector<double>& x,
+                              std::vector<double>& xd) {
+  CalcJointDofs(m, s.q, s.v, r.joint, x, xd, g.ball);
+  // A locked joint does not move, whatever its velocity coordinates hold.
+  if (s.locked[r.joint]) std::fill(xd.begin(), xd.end(), 0.0);
+  if (x.size() == 3) {
+    x.insert(x.begin(), 3, 0.0);
+    xd.insert(xd.begin(), 3, 0.0);
+  }
+  g.cardan_map = g.ball.E_inv_T;
+  g.cardan_guarded = g.ball.guarded;
+  const AttachedFrame &f1 = r.frame1, &f2 = r.frame2;
+  g.rel.m1.R_WF =
+      f1.link == kWorld ? f1.R_LF : Eigen::Matrix3d(kin.X_link_world[f1.link].R() * f1.R_LF);
+  const SpatialTransform& X2 = kin.X_link_world[f2.link];
+  g.rel.m2.p_WoFo_W = X2.r + X2.R() * f2.p_LoFo_L;
 }
 
 // FLEX_TORS: bending (angle between the z axes) and torsion (the twist about z of the
@@ -150,10 +174,15 @@ void CalcRestraintCoordinates(const Model& m, const State& s, const Kinematics& 
   const Restraint& r = m.restraints[ri];
   switch (r.kind) {
     case RestraintKind::kJoint:
-      CalcJointDofs(m, s.q, s.v, r.joint, x, &xd);
+      CalcJointDofs(m, s.q, s.v, r.joint, x, xd, g.ball);
       break;
-    case RestraintKind::kCardan:
     case RestraintKind::kSixDof:
+      if (r.on_ball_joint) {
+        CalcBallJointCoordinates(m, s, kin, r, g, x, xd);
+        break;
+      }
+      [[fallthrough]];
+    case RestraintKind::kCardan:
     case RestraintKind::kPoint:
       CalcCardanCoordinates(kin, r, g, x, xd);
       break;
@@ -209,7 +238,7 @@ void CalcComponentLoads(const Model& m, const State& s, size_t ri, const Restrai
 
 // The generalised loads Q as equal and opposite wrenches on the two links (or generalised
 // forces on a joint's primitives): each map is the transpose of the rate map.
-void ApplyRestraintLoads(const Model& m, const State& s, const Kinematics& kin, size_t ri,
+void ApplyRestraintLoads(const Model& m, const Kinematics& kin, size_t ri,
                          const RestraintGeometry& g, const std::vector<double>& Q,
                          ElementLoads& loads) {
   const Restraint& r = m.restraints[ri];
@@ -226,7 +255,7 @@ void ApplyRestraintLoads(const Model& m, const State& s, const Kinematics& kin, 
   };
   switch (r.kind) {
     case RestraintKind::kJoint:
-      AddJointDofLoads(m, s.q, r.joint, Q.data(), loads.tau);
+      AddJointDofLoads(m, g.ball, r.joint, Q.data(), loads.tau);
       break;
     case RestraintKind::kCardan:
       cardan_couple(0);
@@ -264,7 +293,7 @@ void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin,
     RestraintGeometry g;
     CalcRestraintCoordinates(m, s, kin, ri, g, x, xd, loads);
     CalcComponentLoads(m, s, ri, g, x, xd, Q, loads);
-    ApplyRestraintLoads(m, s, kin, ri, g, Q, loads);
+    ApplyRestraintLoads(m, kin, ri, g, Q, loads);
   }
 }
 

@@ -229,6 +229,87 @@ TEST(RestraintTest, LoadMapsArePowerConsistent) {
   }
 }
 
+// A SIX_DOF restraint on a joint of one ball primitive takes its coordinates from the
+// joint's q and v (on_ball_joint); they agree with those from the kinematics of its two
+// frames (the general path), and so do the loads: on a free joint, a spherical one and a
+// locked free one, at random states. RESTRAINT.JOINT's load map from CalcJointDofs agrees
+// with the one computed again from q.
+TEST(RestraintTest, BallJointCoordinatesAgreeWithTheFrames) {
+  const auto c = CompileText(Header() + R"(<SYSTEM.MODEL NAME="S">
+<BODY.RIGID NAME="A" MASS="2" CENTRE_OF_GRAVITY="0.1 0 0" INERTIA="0.02 0.03 0.04 0 0 0"/>
+<BODY.RIGID NAME="B" MASS="1" CENTRE_OF_GRAVITY="0 0.1 0" INERTIA="0.01 0.02 0.01 0 0 0"/>
+<BODY.RIGID NAME="C" MASS="1" CENTRE_OF_GRAVITY="0 0 0.1" INERTIA="0.01 0.01 0.02 0 0 0"/>
+<BODY.RIGID NAME="D" MASS="1" CENTRE_OF_GRAVITY="0.1 0 0" INERTIA="0.01 0.01 0.02 0 0 0"/>
+<ORIENTATION.SUCCESSIVE_ROT NAME="O1" AXIS_1="Z" AXIS_2="X" R1="0.3" R2="-0.2"/>
+<JOINT.FREE NAME="JA"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="A"/></JOINT.FREE>
+<JOINT.FREE NAME="JB"><CRDSYS_OBJECT_1.MB BODY="A" POS="0.3 0 0" ORIENT="O1"/><CRDSYS_OBJECT_2.MB BODY="B" POS="0 0 0.05"/></JOINT.FREE>
+<JOINT.SPHE NAME="JC"><CRDSYS_OBJECT_1.MB BODY="A" POS="0 0.2 0"/><CRDSYS_OBJECT_2.MB BODY="C" POS="0 0 0.1" ORIENT="O1"/></JOINT.SPHE>
+<JOINT.FREE NAME="JD"><CRDSYS_OBJECT_1.MB BODY="B" POS="0.1 0 0"/><CRDSYS_OBJECT_2.MB BODY="D"/></JOINT.FREE>
+<INITIAL.JOINT_STATUS JOINT="JD" STATUS="LOCK"/>
+<CHARACTERISTIC.LOAD NAME="Ch" LOAD_FUNC="f" DAMP_COEF="3"/>
+)" + Linear("f", 50.0) + R"(
+<RESTRAINT.SIX_DOF NAME="SixB" JOINT="JB">
+  <COMP_SIX_DOF DOF_TYPE="D1" LOAD_TYPE="D1" CHAR="Ch"/><COMP_SIX_DOF DOF_TYPE="D2" LOAD_TYPE="D2" CHAR="Ch"/>
+  <COMP_SIX_DOF DOF_TYPE="D3" LOAD_TYPE="D3" CHAR="Ch"/><COMP_SIX_DOF DOF_TYPE="R1" LOAD_TYPE="R1" CHAR="Ch"/>
+  <COMP_SIX_DOF DOF_TYPE="R2" LOAD_TYPE="R2" CHAR="Ch"/><COMP_SIX_DOF DOF_TYPE="R3" LOAD_TYPE="R3" CHAR="Ch"/>
+</RESTRAINT.SIX_DOF>
+<RESTRAINT.SIX_DOF NAME="SixC" JOINT="JC">
+  <COMP_SIX_DOF DOF_TYPE="R1" LOAD_TYPE="R1" CHAR="Ch"/><COMP_SIX_DOF DOF_TYPE="R2" LOAD_TYPE="R2" CHAR="Ch"/>
+  <COMP_SIX_DOF DOF_TYPE="R3" LOAD_TYPE="R3" CHAR="Ch"/>
+</RESTRAINT.SIX_DOF>
+<RESTRAINT.SIX_DOF NAME="SixD" JOINT="JD">
+  <COMP_SIX_DOF DOF_TYPE="D2" LOAD_TYPE="D2" CHAR="Ch"/><COMP_SIX_DOF DOF_TYPE="R1" LOAD_TYPE="R1" CHAR="Ch"/>
+</RESTRAINT.SIX_DOF>
+</SYSTEM.MODEL>
+</MADYMO>
+)");
+  ASSERT_TRUE(c.model) << Lines(c.diag);
+  const Model& m = *c.model;
+  ASSERT_EQ(m.restraints.size(), 3u);
+  for (const Restraint& r : m.restraints) EXPECT_TRUE(r.on_ball_joint);
+  // The same model with every restraint on the general path.
+  Model frames = m;
+  for (Restraint& r : frames.restraints) r.on_ball_joint = false;
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    State s = testing::RandomState(m, rng);
+    s.q *= 0.5;  // moderate rotations (away from the Cardan singularity)
+    NormalizeQuaternions(m, s.q);
+    Data a, b;
+    CalcDynamics(m, s, a);
+    CalcDynamics(frames, s, b);
+    for (size_t k = 0; k < m.restraint_components.size(); ++k) {
+      const ComponentResult &x = a.loads.component[k], &y = b.loads.component[k];
+      EXPECT_NEAR(x.deflection, y.deflection, 1e-12) << "component " << k << " trial " << trial;
+      EXPECT_NEAR(x.rate, y.rate, 1e-11 * (1 + std::abs(y.rate))) << "component " << k;
+      EXPECT_NEAR(x.load.total, y.load.total, 1e-9 * (1 + std::abs(y.load.total)));
+    }
+    // The locked joint's coordinates do not move.
+    for (size_t k = m.restraints[2].first_component; k < m.restraint_components.size(); ++k)
+      EXPECT_EQ(a.loads.component[k].rate, 0.0);
+    const Eigen::VectorXd Qa = a.loads.tau + GeneralisedForces(m, s, a.kin, a.loads.f_ext);
+    const Eigen::VectorXd Qb = b.loads.tau + GeneralisedForces(frames, s, b.kin, b.loads.f_ext);
+    EXPECT_LT((Qa - Qb).norm(), 1e-9 * (1 + Qb.norm())) << "trial " << trial;
+
+    // RESTRAINT.JOINT: the load map kept from CalcJointDofs equals the one from q.
+    for (JointIndex j = 0; j < m.njoint(); ++j) {
+      std::vector<double> x, xd, Q(6);
+      JointBallMap ball;
+      CalcJointDofs(m, s.q, s.v, j, x, xd, ball);
+      std::vector<double> x0, xd0;
+      CalcJointDofs(m, s.q, s.v, j, x0, &xd0);
+      EXPECT_EQ(x, x0);
+      EXPECT_EQ(xd, xd0);
+      EXPECT_GE(ball.link, 0);
+      for (double& q : Q) q = std::uniform_real_distribution<double>(-10, 10)(rng);
+      Eigen::VectorXd tau_kept = Eigen::VectorXd::Zero(m.nv), tau_q = tau_kept;
+      AddJointDofLoads(m, ball, j, Q.data(), tau_kept);
+      AddJointDofLoads(m, s.q, j, Q.data(), tau_q);
+      EXPECT_LT((tau_kept - tau_q).norm(), 1e-12 * (1 + tau_q.norm())) << "joint " << j;
+    }
+  }
+}
+
 // The Cardan load map is the inverse transpose of the rate matrix, whether it is built from
 // the angles or from the rotation matrix's entries; guarded near gimbal lock.
 TEST(RestraintTest, CardanLoadMapInvertsTheRateMatrix) {

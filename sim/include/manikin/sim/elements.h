@@ -65,6 +65,9 @@ struct Restraint {
   JointIndex joint = -1;         // JOINT and SIX_DOF
   int first_component = 0;       // into Model::restraint_components
   int ncomponents = 0;
+  // SIX_DOF on a joint of one spherical or free primitive: the restraint's frames are the
+  // joint's, so its coordinates are the joint's own degrees of freedom (from q and v).
+  bool on_ball_joint = false;
   double undeformed_length = 0.0;  // [m] KELVIN
   double ramp_start = 0.0;         // [s] RAMP: load factor 0 before, 1 after ramp_end,
   double ramp_end = 0.0;           // [s]   linear in between (no ramp when equal)

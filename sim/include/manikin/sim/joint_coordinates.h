@@ -44,6 +44,22 @@ bool CardanAnglesAndLoadMap(const Eigen::Matrix3d& R, double min_det, Eigen::Vec
 void CalcJointDofs(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                    JointIndex j, std::vector<double>& values, std::vector<double>* rates);
 
+// What the degrees of freedom of a joint's ball primitive (spherical or free; a joint has at
+// most one) leave for its load map, so that a restraint on the joint computes the angles
+// once per evaluation: the primitive's rotation and the Cardan load map E^-T guarded at
+// kJointLoadMinDet.
+inline constexpr double kJointLoadMinDet = 1e-2;  // [-] smallest |cos(phi2)| of the load map
+struct JointBallMap {
+  LinkIndex link = -1;  // the ball primitive's link, -1 when the joint has none
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();        // its rotation (input -> child)
+  Eigen::Matrix3d E_inv_T = Eigen::Matrix3d::Identity();  // E^-T guarded at kJointLoadMinDet
+  bool guarded = false;                                   // whether the guard acted
+};
+// CalcJointDofs (the same values and rates, bit for bit), also filling `ball`.
+void CalcJointDofs(const Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                   JointIndex j, std::vector<double>& values, std::vector<double>& rates,
+                   JointBallMap& ball);
+
 // Second derivatives of the degrees of freedom of joint j at accelerations qdd (nv):
 // [m/s^2 | rad/s^2], the accelerations OUTPUT_JOINT_DOF writes (exact, also for rotations
 // held by quaternions).
@@ -54,6 +70,9 @@ void CalcJointDofAccelerations(const Model& model, const Eigen::VectorXd& q,
 // Adds the generalised loads Q (one per degree of freedom, power Q . rates) of joint j to
 // the primitive generalised forces tau (nv).
 void AddJointDofLoads(const Model& model, const Eigen::VectorXd& q, JointIndex j, const double* Q,
+                      Eigen::VectorXd& tau);
+// The same with the ball primitive's rotation and map from CalcJointDofs at the same q.
+void AddJointDofLoads(const Model& model, const JointBallMap& ball, JointIndex j, const double* Q,
                       Eigen::VectorXd& tau);
 
 }  // namespace manikin::sim
