@@ -155,11 +155,12 @@ void CalcFlexTorsCoordinates(const Kinematics& kin, const Restraint& r, uint32_t
   const double bend = std::atan2(sin_b, z1.dot(g.z2_W));
   g.bend_axis_W = sin_b > 1e-12 ? Eigen::Vector3d(c / sin_b) : Eigen::Vector3d(rel.m1.R_WF.col(0));
   const Eigen::Vector3d w_rel_W = rel.m2.w_WF_W - rel.m1.w_WF_W;
-  // Bending direction: where z2 tilts to, in frame-1 axes.
-  const Eigen::Vector3d z2_1 = rel.m1.R_WF.transpose() * g.z2_W;
-  const double direction = std::atan2(z2_1.y(), z2_1.x());
-  if (r.bending_direction_scale)
+  // Bending direction (where z2 tilts to, in frame-1 axes), for the direction function only.
+  if (r.bending_direction_scale) {
+    const Eigen::Vector3d z2_1 = rel.m1.R_WF.transpose() * g.z2_W;
+    const double direction = std::atan2(z2_1.y(), z2_1.x());
     g.bend_scale = r.bending_direction_scale->Evaluate(direction, segment);
+  }
   const Eigen::Quaterniond q12(rel.R_12);
   const double twist = 2.0 * std::atan2(q12.z(), q12.w());
   const double torsion = std::remainder(twist, 2.0 * M_PI);
