@@ -63,8 +63,7 @@ struct Relative {
   Eigen::Vector3d d_1, d_dot_1, w_12_1;
 };
 
-Relative CalcRelative(const Kinematics& kin, const Restraint& r) {
-  Relative rel;
+void CalcRelative(const Kinematics& kin, const Restraint& r, Relative& rel) {
   rel.m1 = CalcFrameMotion(kin, r.frame1);
   rel.m2 = CalcFrameMotion(kin, r.frame2);
   const Eigen::Matrix3d R1T = rel.m1.R_WF.transpose();
@@ -73,7 +72,6 @@ Relative CalcRelative(const Kinematics& kin, const Restraint& r) {
   rel.d_1 = R1T * p12;
   rel.d_dot_1 = R1T * (rel.m2.v_WFo_W - rel.m1.v_WFo_W - rel.m1.w_WF_W.cross(p12));
   rel.w_12_1 = R1T * (rel.m2.w_WF_W - rel.m1.w_WF_W);
-  return rel;
 }
 
 }  // namespace
@@ -97,7 +95,7 @@ struct RestraintGeometry {
 // with D1..D3 first for SIX_DOF and POINT.
 void CalcCardanCoordinates(const Kinematics& kin, const Restraint& r, RestraintGeometry& g,
                            std::vector<double>& x, std::vector<double>& xd) {
-  g.rel = CalcRelative(kin, r);
+  CalcRelative(kin, r, g.rel);
   Eigen::Vector3d phi, phi_dot;
   g.cardan_guarded = CardanAnglesAndLoadMap(g.rel.R_12, kMinCardanDet, phi, g.cardan_map);
   // The rates use the exact map unless it is near the singularity.
@@ -146,7 +144,7 @@ void CalcBallJointCoordinates(const Model& m, const State& s, const Kinematics& 
 void CalcFlexTorsCoordinates(const Kinematics& kin, const Restraint& r, uint32_t& segment,
                              RestraintGeometry& g, std::vector<double>& x,
                              std::vector<double>& xd) {
-  g.rel = CalcRelative(kin, r);
+  CalcRelative(kin, r, g.rel);
   const Relative& rel = g.rel;
   const Eigen::Vector3d z1 = rel.m1.R_WF.col(2);
   g.z2_W = rel.m2.R_WF.col(2);
@@ -290,8 +288,13 @@ void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin,
   // The coordinates the components read, their rates and loads: reused across restraints
   // and evaluations (ElementLoads' workspace).
   std::vector<double>&x = loads.restraint_x, &xd = loads.restraint_xd, &Q = loads.restraint_Q;
+  RestraintGeometry g;
   for (size_t ri = 0; ri < m.restraints.size(); ++ri) {
-    RestraintGeometry g;
+    // The geometry is reused from restraint to restraint: every path sets what its load map
+    // reads, and the fields read with their defaults are reset here.
+    g.bend_scale = 1.0;
+    g.kelvin_u_W.setZero();
+    g.cardan_guarded = false;
     CalcRestraintCoordinates(m, s, kin, ri, g, x, xd, loads);
     CalcComponentLoads(m, s, ri, g, x, xd, Q, loads);
     ApplyRestraintLoads(m, kin, ri, g, Q, loads);
