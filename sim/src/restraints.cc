@@ -63,8 +63,7 @@ struct Relative {
   Eigen::Vector3d d_1, d_dot_1, w_12_1;
 };
 
-Relative CalcRelative(const Kinematics& kin, const Restraint& r) {
-  Relative rel;
+void CalcRelative(const Kinematics& kin, const Restraint& r, Relative& rel) {
   rel.m1 = CalcFrameMotion(kin, r.frame1);
   rel.m2 = CalcFrameMotion(kin, r.frame2);
   const Eigen::Matrix3d R1T = rel.m1.R_WF.transpose();
@@ -73,7 +72,6 @@ Relative CalcRelative(const Kinematics& kin, const Restraint& r) {
   rel.d_1 = R1T * p12;
   rel.d_dot_1 = R1T * (rel.m2.v_WFo_W - rel.m1.v_WFo_W - rel.m1.w_WF_W.cross(p12));
   rel.w_12_1 = R1T * (rel.m2.w_WF_W - rel.m1.w_WF_W);
-  return rel;
 }
 
 }  // namespace
@@ -90,13 +88,14 @@ struct RestraintGeometry {
   Eigen::Vector3d kelvin_u_W = Eigen::Vector3d::Zero();
   FrameMotion kelvin_a, kelvin_b;
   double bend_scale = 1.0;  // [-] FLEX_TORS bending direction factor
+  JointBallMap ball;        // JOINT and SIX_DOF on a ball joint: its rotation and load map
 };
 
 // CARDAN, SIX_DOF and POINT: Cardan angles of frame 2 relative to frame 1 and their rates,
 // with D1..D3 first for SIX_DOF and POINT.
 void CalcCardanCoordinates(const Kinematics& kin, const Restraint& r, RestraintGeometry& g,
                            std::vector<double>& x, std::vector<double>& xd) {
-  g.rel = CalcRelative(kin, r);
+  CalcRelative(kin, r, g.rel);
   Eigen::Vector3d phi, phi_dot;
   g.cardan_guarded = CardanAnglesAndLoadMap(g.rel.R_12, kMinCardanDet, phi, g.cardan_map);
   // The rates use the exact map unless it is near the singularity.
@@ -117,11 +116,35 @@ void CalcCardanCoordinates(const Kinematics& kin, const Restraint& r, RestraintG
   }
 }
 
+// SIX_DOF on a joint of one spherical or free primitive, whose frames are the joint's: the
+// coordinates are the joint's own degrees of freedom, computed once from its q and v (the
+// same relative motion CalcRelative takes from the two frames' kinematics), translations
+// zero for a spherical joint; the load map needs only frame 1's axes and frame 2's origin.
+void CalcBallJointCoordinates(const Model& m, const State& s, const Kinematics& kin,
+                              const Restraint& r, RestraintGeometry& g, std::vector<double>& x,
+                              std::vector<double>& xd) {
+  CalcJointDofs(m, s.q, s.v, r.joint, x, xd, g.ball);
+  // A locked joint does not move, whatever its velocity coordinates hold.
+  if (s.locked[r.joint]) std::fill(xd.begin(), xd.end(), 0.0);
+  if (x.size() == 3) {
+    x.insert(x.begin(), 3, 0.0);
+    xd.insert(xd.begin(), 3, 0.0);
+  }
+  g.cardan_map = g.ball.E_inv_T;
+  g.cardan_guarded = g.ball.guarded;
+  const AttachedFrame &f1 = r.frame1, &f2 = r.frame2;
+  g.rel.m1.R_WF =
+      f1.link == kWorld ? f1.R_LF : Eigen::Matrix3d(kin.X_link_world[f1.link].R() * f1.R_LF);
+  const SpatialTransform& X2 = kin.X_link_world[f2.link];
+  g.rel.m2.p_WoFo_W = X2.r + X2.R() * f2.p_LoFo_L;
+}
+
 // FLEX_TORS: bending (angle between the z axes) and torsion (the twist about z of the
 // swing-twist split of R_12), with the bending direction factor.
-void CalcFlexTorsCoordinates(const Kinematics& kin, const Restraint& r, RestraintGeometry& g,
-                             std::vector<double>& x, std::vector<double>& xd) {
-  g.rel = CalcRelative(kin, r);
+void CalcFlexTorsCoordinates(const Kinematics& kin, const Restraint& r, uint32_t& segment,
+                             RestraintGeometry& g, std::vector<double>& x,
+                             std::vector<double>& xd) {
+  CalcRelative(kin, r, g.rel);
   const Relative& rel = g.rel;
   const Eigen::Vector3d z1 = rel.m1.R_WF.col(2);
   g.z2_W = rel.m2.R_WF.col(2);
@@ -130,10 +153,12 @@ void CalcFlexTorsCoordinates(const Kinematics& kin, const Restraint& r, Restrain
   const double bend = std::atan2(sin_b, z1.dot(g.z2_W));
   g.bend_axis_W = sin_b > 1e-12 ? Eigen::Vector3d(c / sin_b) : Eigen::Vector3d(rel.m1.R_WF.col(0));
   const Eigen::Vector3d w_rel_W = rel.m2.w_WF_W - rel.m1.w_WF_W;
-  // Bending direction: where z2 tilts to, in frame-1 axes.
-  const Eigen::Vector3d z2_1 = rel.m1.R_WF.transpose() * g.z2_W;
-  const double direction = std::atan2(z2_1.y(), z2_1.x());
-  if (r.bending_direction_scale) g.bend_scale = r.bending_direction_scale->Evaluate(direction);
+  // Bending direction (where z2 tilts to, in frame-1 axes), for the direction function only.
+  if (r.bending_direction_scale) {
+    const Eigen::Vector3d z2_1 = rel.m1.R_WF.transpose() * g.z2_W;
+    const double direction = std::atan2(z2_1.y(), z2_1.x());
+    g.bend_scale = r.bending_direction_scale->Evaluate(direction, segment);
+  }
   const Eigen::Quaterniond q12(rel.R_12);
   const double twist = 2.0 * std::atan2(q12.z(), q12.w());
   const double torsion = std::remainder(twist, 2.0 * M_PI);
@@ -142,20 +167,26 @@ void CalcFlexTorsCoordinates(const Kinematics& kin, const Restraint& r, Restrain
 }
 
 // The coordinates one restraint's components read (`x`) and their rates (`xd`).
-void CalcRestraintCoordinates(const Model& m, const State& s, const Kinematics& kin,
-                              const Restraint& r, RestraintGeometry& g, std::vector<double>& x,
-                              std::vector<double>& xd) {
+void CalcRestraintCoordinates(const Model& m, const State& s, const Kinematics& kin, size_t ri,
+                              RestraintGeometry& g, std::vector<double>& x, std::vector<double>& xd,
+                              ElementLoads& loads) {
+  const Restraint& r = m.restraints[ri];
   switch (r.kind) {
     case RestraintKind::kJoint:
-      CalcJointDofs(m, s.q, s.v, r.joint, x, &xd);
+      CalcJointDofs(m, s.q, s.v, r.joint, x, xd, g.ball);
       break;
-    case RestraintKind::kCardan:
     case RestraintKind::kSixDof:
+      if (r.on_ball_joint) {
+        CalcBallJointCoordinates(m, s, kin, r, g, x, xd);
+        break;
+      }
+      [[fallthrough]];
+    case RestraintKind::kCardan:
     case RestraintKind::kPoint:
       CalcCardanCoordinates(kin, r, g, x, xd);
       break;
     case RestraintKind::kFlexTors:
-      CalcFlexTorsCoordinates(kin, r, g, x, xd);
+      CalcFlexTorsCoordinates(kin, r, loads.restraint_direction_segment[ri], g, x, xd);
       break;
     case RestraintKind::kKelvin: {
       g.kelvin_a = CalcFrameMotion(kin, r.frame1);
@@ -184,8 +215,8 @@ void CalcComponentLoads(const Model& m, const State& s, size_t ri, const Restrai
     res.deflection = x[c.dof];
     res.rate = xd[c.dof];
     HysteresisState h = loads.hysteresis[c.hysteresis];
-    CharacteristicLoad l =
-        Evaluate(m.characteristics[c.characteristic], h, res.deflection, res.rate);
+    CharacteristicLoad l = Evaluate(m.characteristics[c.characteristic], h, res.deflection,
+                                    res.rate, loads.restraint_segments[ci]);
     loads.hysteresis[c.hysteresis] = h;
     if (r.kind == RestraintKind::kFlexTors && c.dof == 0) {
       l.total += (g.bend_scale - 1.0) * l.elastic;
@@ -206,7 +237,7 @@ void CalcComponentLoads(const Model& m, const State& s, size_t ri, const Restrai
 
 // The generalised loads Q as equal and opposite wrenches on the two links (or generalised
 // forces on a joint's primitives): each map is the transpose of the rate map.
-void ApplyRestraintLoads(const Model& m, const State& s, const Kinematics& kin, size_t ri,
+void ApplyRestraintLoads(const Model& m, const Kinematics& kin, size_t ri,
                          const RestraintGeometry& g, const std::vector<double>& Q,
                          ElementLoads& loads) {
   const Restraint& r = m.restraints[ri];
@@ -223,7 +254,7 @@ void ApplyRestraintLoads(const Model& m, const State& s, const Kinematics& kin, 
   };
   switch (r.kind) {
     case RestraintKind::kJoint:
-      AddJointDofLoads(m, s.q, r.joint, Q.data(), loads.tau);
+      AddJointDofLoads(m, g.ball, r.joint, Q.data(), loads.tau);
       break;
     case RestraintKind::kCardan:
       cardan_couple(0);
@@ -252,15 +283,21 @@ void ApplyRestraintLoads(const Model& m, const State& s, const Kinematics& kin, 
 void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin,
                         ElementLoads& loads) {
   loads.component.resize(m.restraint_components.size());
+  loads.restraint_segments.resize(m.restraint_components.size());
+  loads.restraint_direction_segment.resize(m.restraints.size());
   // The coordinates the components read, their rates and loads: reused across restraints
   // and evaluations (ElementLoads' workspace).
   std::vector<double>&x = loads.restraint_x, &xd = loads.restraint_xd, &Q = loads.restraint_Q;
+  RestraintGeometry g;
   for (size_t ri = 0; ri < m.restraints.size(); ++ri) {
-    const Restraint& r = m.restraints[ri];
-    RestraintGeometry g;
-    CalcRestraintCoordinates(m, s, kin, r, g, x, xd);
+    // The geometry is reused from restraint to restraint: every path sets what its load map
+    // reads, and the fields read with their defaults are reset here.
+    g.bend_scale = 1.0;
+    g.kelvin_u_W.setZero();
+    g.cardan_guarded = false;
+    CalcRestraintCoordinates(m, s, kin, ri, g, x, xd, loads);
     CalcComponentLoads(m, s, ri, g, x, xd, Q, loads);
-    ApplyRestraintLoads(m, s, kin, ri, g, Q, loads);
+    ApplyRestraintLoads(m, kin, ri, g, Q, loads);
   }
 }
 
