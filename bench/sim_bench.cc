@@ -259,7 +259,8 @@ BENCHMARK(BM_RunHumanLikeWithOutput)->Unit(benchmark::kMillisecond)->Iterations(
 
 // Issue 4's figure: the full example e_ped50el (car into the standing pedestrian), 200 ms at
 // 1e-5 s with every output the deck asks for, through RunSimulation as manikin-sim runs it.
-// Goal: <= 1.0 s wall on one core. Reported as wall time and per step.
+// Goal: <= 1.0 s wall on one core (issue 4), <= 0.5 s (issue 15). Reported as wall time and per
+// step.
 void BM_RunPedestrianExample(benchmark::State& st) {
   Diagnostics diag;
   static const std::optional<sim::Model> m =
