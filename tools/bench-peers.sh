@@ -23,7 +23,7 @@ sim="$build/tools/manikin-sim"
 
 for f in to_mjcf.py mjbench.c; do
   if [ ! -f "$peers/$f" ]; then
-    echo "bench-peers: $peers/$f: no such file; give the peer's folder as PEER_DIR or MANIKIN_PEERS" >&2
+    echo "bench-peers: $peers/$f: no such file: the MuJoCo peer of e_ped50el is not in this repository; give its folder (make bench-peers PEERS=DIR, or MANIKIN_PEERS=DIR)" >&2
     exit 1
   fi
 done
