@@ -74,7 +74,8 @@ std::string OutputFile::Open(const std::string& path) {
 
 std::string OutputFile::Write(std::string_view text, bool flush) {
   if (!error_.empty()) return error_;
-  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() ||
+  // fwrite's buffer must not be null even for no bytes (an empty view's data() may be).
+  if ((!text.empty() && std::fwrite(text.data(), 1, text.size(), file_) != text.size()) ||
       (flush && std::fflush(file_) != 0)) {
     error_ = "cannot write " + path_ + ": " + std::strerror(errno);
   }
