@@ -279,26 +279,17 @@ void AddJointDofLoads(const Model& m, const JointBallMap& ball, JointIndex j, co
 
 void AddJointDofLoads(const Model& m, const Eigen::VectorXd& q, JointIndex j, const double* Q,
                       Eigen::VectorXd& tau) {
-  auto load = [&](int dof) { return dof < 0 ? 0.0 : Q[dof]; };
-  ForEachPrimitive(m, j, [&](LinkIndex l, const std::array<int, 6>& dof) {
+  // The ball primitive's rotation and load map at q, then the loads as from CalcJointDofs'.
+  JointBallMap ball;
+  ForEachPrimitive(m, j, [&](LinkIndex l, const std::array<int, 6>&) {
     const Primitive p = m.link_primitive[l];
-    const int iv = m.link_v[l];
-    if (p == Primitive::kFixed) return;
-    if (p != Primitive::kSpherical && p != Primitive::kFree) {
-      tau[iv] += load(dof[0]);
-      return;
-    }
-    const bool free = p == Primitive::kFree;
-    const double* ql = q.data() + m.link_q[l];
-    const Eigen::Matrix3d R = QuaternionMatrix(ql + (free ? 3 : 0));
-    const std::array<double, 3> a = SuccessiveAngles(R, {0, 1, 2});
-    Eigen::Matrix3d E_inv_T;
-    CardanLoadMap(Eigen::Vector3d(a[0], a[1], a[2]), kJointLoadMinDet, E_inv_T);
-    const int r0 = free ? 3 : 0;
-    AddBallLoads(R, E_inv_T, free, iv,
-                 Eigen::Vector3d(load(dof[r0]), load(dof[r0 + 1]), load(dof[r0 + 2])),
-                 Eigen::Vector3d(load(dof[0]), load(dof[1]), load(dof[2])), tau);
+    if (p != Primitive::kSpherical && p != Primitive::kFree) return;
+    ball.link = l;
+    ball.R = QuaternionMatrix(q.data() + m.link_q[l] + (p == Primitive::kFree ? 3 : 0));
+    const std::array<double, 3> a = SuccessiveAngles(ball.R, {0, 1, 2});
+    ball.guarded = CardanLoadMap(Eigen::Vector3d(a[0], a[1], a[2]), kJointLoadMinDet, ball.E_inv_T);
   });
+  AddJointDofLoads(m, ball, j, Q, tau);
 }
 
 }  // namespace manikin::sim
