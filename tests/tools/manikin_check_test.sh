@@ -44,17 +44,10 @@ sed -e 's/MASS="-1"/MASS="1"/' -e 's#</SYSTEM.MODEL>#<JOINT.FREE NAME="J"><CRDSY
 expect 0 "warnings only" -- "$check" "$tmp/warn.xml"
 expect 1 "strict" -- "$check" --strict "$tmp/warn.xml"
 
-# Rounded published inertias that break the triangle inequality by a few percent: a warning
+# Rounded published inertias that break the triangle inequality by a few percent
+# (rounded_inertia.xml, shared with manikin_sim_test.sh): a warning
 # with the amount at the INERTIA's line; an error under --strict.
-cat >"$tmp/rounded.xml" <<'XML'
-<MADYMO>
-<CONTROL_ANALYSIS.TIME TIME_END="0.01" TIME_STEP="1e-5"/>
-<SYSTEM.MODEL NAME="S">
-<BODY.RIGID NAME="Foot_bod" MASS="1" INERTIA="0.0112 0.0105 0.0222 0 0 0"/>
-<JOINT.FREE NAME="Foot_jnt"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="Foot_bod"/></JOINT.FREE>
-</SYSTEM.MODEL>
-</MADYMO>
-XML
+cp "$(dirname "$0")/rounded_inertia.xml" "$tmp/rounded.xml"
 expect 0 "rounded inertia" -- "$check" "$tmp/rounded.xml"
 contains "$tmp/err" "$tmp/rounded.xml:4: warning: inertia of BODY.RIGID 'Foot_bod' breaks the triangle inequality: Ixx + Iyy < Izz by 2.3 % (0.0112 + 0.0105 < 0.0222 kg*m^2)" "rounded inertia warning"
 expect 1 "rounded inertia, strict" -- "$check" --strict "$tmp/rounded.xml"

@@ -31,17 +31,10 @@ contains "$tmp/err" "broken.xml:4: error:" "broken deck names the line"
 contains "$tmp/err" "not run" "broken deck is not run"
 if [ -e "$tmp/broken" ]; then echo "FAIL: a rejected deck left a run directory"; fails=$((fails + 1)); fi
 
-# Rounded published inertias that break the triangle inequality by a few percent: the deck
+# Rounded published inertias that break the triangle inequality by a few percent
+# (rounded_inertia.xml, shared with manikin_check_test.sh): the deck
 # runs, with the checker's warning (and its amount) at the INERTIA's line.
-cat >"$tmp/rounded.xml" <<'XML'
-<MADYMO>
-<CONTROL_ANALYSIS.TIME TIME_END="0.01" TIME_STEP="1e-5"/>
-<SYSTEM.MODEL NAME="S">
-<BODY.RIGID NAME="Foot_bod" MASS="1" INERTIA="0.0112 0.0105 0.0222 0 0 0"/>
-<JOINT.FREE NAME="Foot_jnt"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="Foot_bod"/></JOINT.FREE>
-</SYSTEM.MODEL>
-</MADYMO>
-XML
+cp "$(dirname "$0")/rounded_inertia.xml" "$tmp/rounded.xml"
 expect 0 "rounded inertia runs" -- "$sim" "$tmp/rounded.xml" -o "$tmp/rounded" --quiet
 contains "$tmp/err" "rounded.xml:4: warning: inertia of BODY.RIGID 'Foot_bod' breaks the triangle inequality: Ixx + Iyy < Izz by 2.3 %" "rounded inertia warning"
 contains "$tmp/rounded/rounded.log" "completed at t = 0.01 s" "rounded inertia run completes"
