@@ -220,7 +220,10 @@ void BM_StepPieces(benchmark::State& st) {
         sim::CalcContactLoads(m, s, d.kin, d.loads, d.contact_cache);
         break;
       case 3:
-        benchmark::DoNotOptimize(sim::ForwardDynamics(m, s, d.kin, d.loads.tau, d.f_total));
+        // As the step runs it: the workspace, accelerations and joint wrenches of Data.
+        sim::ForwardDynamics(m, s, d.kin, d.loads.tau, d.f_total, d.aba, d.qdd, &d.a_link,
+                             &d.f_joint);
+        benchmark::DoNotOptimize(d.qdd.data());
         break;
     }
   }

@@ -102,6 +102,7 @@ void BuildCache(const Model& m, ContactCache& c) {
   c.travel.assign(nsurf, 0.0);
   c.placed_stamp.assign(nsurf, -1);
   c.due_travel.assign(npairs, -INFINITY);
+  c.apart_in_composite.assign(npairs, -1);
   c.touched_stamp.assign(npairs, -1);
   c.X_prev.assign(m.nlink(), SpatialTransform{});
   c.moved_origin.assign(m.nlink(), 0.0);
@@ -197,10 +198,19 @@ double QueryGap(const ContactCache& c, const ContactPair& cp, const Surface& sb,
   return 0.0;
 }
 
+// Whether both surfaces of a pair are on one composite body (they cannot move apart or
+// together while it lasts).
+bool WithinComposite(const Model& m, const AbaWorkspace* composites, const ContactPair& cp) {
+  return composites && SameComposite(*composites, m.surfaces[cp.surface_a].frame.link,
+                                     m.surfaces[cp.surface_b].frame.link);
+}
+
 // The pairs to test in this evaluation, in pair order, and their surfaces placed in the
 // reference space with their boxes; pairs whose boxes are apart are scheduled by the gap
 // between the boxes and start cold when they come back.
-void SelectCandidates(const Model& m, const Kinematics& kin, ContactCache& c) {
+void SelectCandidates(const Model& m, const Kinematics& kin, const AbaWorkspace* composites,
+                      ContactCache& c) {
+  const int generation = composites ? composites->composite_generation : -2;
   const int stamp = c.stamp;
   c.due.clear();
   // Plain pointers: the stores into placed_stamp cannot then make the compiler reload the
@@ -210,10 +220,12 @@ void SelectCandidates(const Model& m, const Kinematics& kin, ContactCache& c) {
   const double* due_travel = c.due_travel.data();
   int* placed_stamp = c.placed_stamp.data();
   const int npairs = static_cast<int>(m.contact_pairs.size());
+  const int* apart_in_composite = c.apart_in_composite.data();
   const bool skip = c.skip_separated;
   for (int p = 0; p < npairs; ++p) {
     const int a = pairs[p].surface_a, b = pairs[p].surface_b;
-    if (skip && travel[a] + travel[b] < due_travel[p]) continue;
+    if (skip && (travel[a] + travel[b] < due_travel[p] || apart_in_composite[p] == generation))
+      continue;
     c.due.push_back(p);
     placed_stamp[a] = stamp;
     placed_stamp[b] = stamp;
@@ -243,6 +255,8 @@ void SelectCandidates(const Model& m, const Kinematics& kin, ContactCache& c) {
                               c.bounding_radius[cp.surface_b]);
     }
     ScheduleNextTest(cp, gap, c, p);
+    if (c.skip_separated && WithinComposite(m, composites, cp))
+      c.apart_in_composite[p] = generation;
   }
 }
 
@@ -302,7 +316,7 @@ Eigen::Vector3d CalcPointVelocity(const Kinematics& kin, LinkIndex link,
 }
 
 void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, ElementLoads& loads,
-                      ContactCache& cache) {
+                      ContactCache& cache, const AbaWorkspace* composites) {
   loads.contact_force.assign(m.contacts.size(), Eigen::Vector3d::Zero());
   loads.contact_penetration.assign(m.contacts.size(), 0.0);
   // The pair powers: only the entries the last evaluation set go back to zero.
@@ -331,7 +345,7 @@ void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, Ele
     cache.have_prev = false;  // switched on again, the travel starts anew
     std::fill(cache.due_travel.begin(), cache.due_travel.end(), -INFINITY);
   }
-  SelectCandidates(m, kin, cache);
+  SelectCandidates(m, kin, composites, cache);
 
   for (int p : cache.candidates) {
     const ContactPair& cp = m.contact_pairs[p];
@@ -341,7 +355,12 @@ void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, Ele
     const ContactGeometry g = QueryPair(m, cache, p, s.time);
     cache.iterations += g.iterations;
     if (!g.touching) {
-      if (cache.skip_separated) ScheduleNextTest(cp, QueryGap(cache, cp, sb, g), cache, p);
+      if (cache.skip_separated) {
+        ScheduleNextTest(cp, QueryGap(cache, cp, sb, g), cache, p);
+        // Apart within one composite: apart while the composites last.
+        if (WithinComposite(m, composites, cp))
+          cache.apart_in_composite[p] = composites->composite_generation;
+      }
       continue;
     }
     cache.touched_stamp[p] = cache.stamp;

@@ -7,6 +7,7 @@
 #include "manikin/sim/dynamics.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 
 #include "tree_kernels.h"
 
@@ -64,12 +65,23 @@ void ForwardKinematics(const Model& m, const State& s, Kinematics& kin) {
   kin.X_link_parent.resize(n);
   kin.X_link_world.resize(n);
   kin.v_link.resize(n);
+  kin.kept.resize(n, 0);
+  if (kin.q_kept.size() != m.nq) kin.q_kept.setZero(m.nq);
   for (LinkIndex i = 0; i < n; ++i) {
     const LinkIndex p = m.link_parent[i];
     const Primitive prim = m.link_primitive[i];
-    // X_link_parent = X_J(q) X_tree, built for the primitive (tree_kernels.h).
+    const int nv = ActiveNv(m, s, i);
+    // X_link_parent = X_J(q) X_tree, built for the primitive (tree_kernels.h); kept for a
+    // link without active freedom whose coordinates have not changed.
     SpatialTransform& X = kin.X_link_parent[i];
-    ComposeJointTransform(prim, s.q.data() + m.link_q[i], m.link_X_tree[i], X);
+    const double* q = s.q.data() + m.link_q[i];
+    double* q_kept = kin.q_kept.data() + m.link_q[i];
+    const int nq = PrimitiveNq(prim);
+    if (nv > 0 || !kin.kept[i] || !std::equal(q, q + nq, q_kept)) {
+      ComposeJointTransform(prim, q, m.link_X_tree[i], X);
+      kin.kept[i] = nv == 0;
+      if (nv == 0) std::copy(q, q + nq, q_kept);
+    }
     // X_link_world = X_link_parent X_parent_world, and v = X v_parent + S qd.
     SpatialTransform& X_W = kin.X_link_world[i];
     Vector6d& v = kin.v_link[i];
@@ -83,7 +95,7 @@ void ForwardKinematics(const Model& m, const State& s, Kinematics& kin) {
       X_W.r.noalias() += X_PW.E.transpose() * X.r;
       v = X.Motion(kin.v_link[p]);
     }
-    AddSubspaceMotion(prim, ActiveNv(m, s, i), s.v.data() + m.link_v[i], v);
+    AddSubspaceMotion(prim, nv, s.v.data() + m.link_v[i], v);
   }
 }
 
@@ -125,22 +137,94 @@ inline int PrescribedAxis(const Model& m, LinkIndex i) {
   return a >= 0 ? a : 0;
 }
 
-// Sizes the workspace (a no-op after the first call) and records the active degrees of
-// freedom of each link (locks are fixed during a call).
-void PrepareAba(const Model& m, const State& s, AbaWorkspace& ws) {
+// The parent of link i in the passes: its parent link, or that link's composite root when
+// the parent is a member; and the transform from that parent's frame to link i's.
+inline LinkIndex PassParent(const Model& m, const AbaWorkspace& ws, LinkIndex i) {
+  const LinkIndex p = m.link_parent[i];
+  return p != kWorld && ws.member[p] ? ws.composite_root[p] : p;
+}
+inline const SpatialTransform& PassTransform(const Model& m, const Kinematics& kin,
+                                             const AbaWorkspace& ws, LinkIndex i) {
+  const LinkIndex p = m.link_parent[i];
+  return p != kWorld && ws.member[p] ? ws.X_up[i] : kin.X_link_parent[i];
+}
+
+// Whether the composites in `ws` were built for this lock state and these member positions
+// (a locked joint's coordinates do not change while it is locked, but a caller may evaluate
+// another state with the same workspace).
+bool CompositesCurrent(const State& s, const AbaWorkspace& ws) {
+  if (!ws.composite_built || ws.composite_merged != ws.merge_locked) return false;
+  if (!ws.merge_locked) return true;
+  if (ws.composite_locked != s.locked || ws.composite_q.size() != s.q.size()) return false;
+  for (const auto& [first, end] : ws.composite_q_ranges) {
+    if (!std::equal(s.q.data() + first, s.q.data() + end, ws.composite_q.data() + first))
+      return false;
+  }
+  return true;
+}
+
+// Merges every link without active freedom below a parent into the composite of its
+// nearest ancestor with freedom (or a root of the forest): its constant transform from the
+// root's frame, and its inertia added to the root's. Without merge_locked every link is a
+// root of its own. Into the workspace's storage: no allocation once sized.
+void BuildComposites(const Model& m, const State& s, const Kinematics& kin, AbaWorkspace& ws) {
+  ws.nmembers = 0;
+  ws.composite_q_ranges.clear();
+  ws.composite_q_ranges.reserve(m.nlink());  // a rebuild in a step does not allocate
+  for (LinkIndex i = 0; i < m.nlink(); ++i) {
+    const LinkIndex p = m.link_parent[i];
+    const bool member = ws.merge_locked && p != kWorld && ws.nv[i] == 0;
+    ws.member[i] = member;
+    if (!member) {
+      ws.composite_root[i] = i;
+      ws.I_composite[i] = m.link_inertia[i];
+      ws.composite_massive[i] = m.link_body[i] >= 0;
+      continue;
+    }
+    ++ws.nmembers;
+    // The member's coordinates, joined to the last range where they follow it.
+    const int iq = m.link_q[i], end = iq + PrimitiveNq(m.link_primitive[i]);
+    if (end > iq) {
+      if (!ws.composite_q_ranges.empty() && ws.composite_q_ranges.back().second == iq) {
+        ws.composite_q_ranges.back().second = end;
+      } else {
+        ws.composite_q_ranges.emplace_back(iq, end);
+      }
+    }
+    const LinkIndex root = ws.member[p] ? ws.composite_root[p] : p;
+    ws.composite_root[i] = root;
+    ws.X_member[i] = ws.member[p] ? kin.X_link_parent[i] * ws.X_member[p] : kin.X_link_parent[i];
+    AddInertiaToParent(ws.X_member[i], m.link_inertia[i], ws.I_composite[root]);
+    if (m.link_body[i] >= 0) ws.composite_massive[root] = 1;
+  }
+  ++ws.composite_generation;
+  ws.composite_merged = ws.merge_locked;
+  ws.composite_locked = s.locked;
+  ws.composite_q = s.q;
+  ws.composite_built = true;
+}
+
+// Sizes the workspace (a no-op after the first call) and brings the composites up to date.
+void PrepareAba(const Model& m, const State& s, const Kinematics& kin, AbaWorkspace& ws) {
   const int n = m.nlink();
   ws.IA.resize(n), ws.pA.resize(n), ws.c.resize(n), ws.a.resize(n);
   ws.Dinv3.resize(n), ws.u3.resize(n), ws.L6.resize(n), ws.D1.resize(n), ws.u1.resize(n);
-  ws.nv.resize(n);
-  for (LinkIndex i = 0; i < n; ++i) ws.nv[i] = ActiveNv(m, s, i);
+  ws.X_up.resize(n);
+  UpdateComposites(m, s, kin, ws);
 }
 
-// Pass 1: velocity products c_i = v_i x v_J and the rigid-body terms of every link; the
+// Pass 1: velocity products c_i = v_i x v_J and the rigid-body terms of every root; the
 // known accelerations of prescribed coordinates go into c (Featherstone section 7.2).
-// A link without active freedom (fixed, locked) has v_J = 0 and so c = 0.
+// A link without active freedom (fixed, locked) has v_J = 0 and so c = 0. A member adds
+// its external load to its root's bias force; the bias of the composite's rigid motion is
+// v x* (I_composite v), since the cross product commutes with the transforms.
 void AbaVelocityPass(const Model& m, const State& s, const Kinematics& kin,
                      const std::vector<Vector6d>& f_ext, AbaWorkspace& ws) {
   for (LinkIndex i = 0; i < m.nlink(); ++i) {
+    if (ws.member[i]) {
+      if (!f_ext.empty()) ws.pA[ws.composite_root[i]] -= ws.X_member[i].InverseForce(f_ext[i]);
+      continue;
+    }
     const int k = ws.nv[i];
     const Vector6d& v = kin.v_link[i];
     if (k) {
@@ -150,47 +234,47 @@ void AbaVelocityPass(const Model& m, const State& s, const Kinematics& kin,
     } else {
       ws.c[i].setZero();
     }
-    ws.IA[i] = m.link_inertia[i];
+    ws.IA[i] = ws.I_composite[i];
     // A link without a body (between the primitives of one joint) has zero inertia.
-    if (m.link_body[i] >= 0) {
-      ws.pA[i] = CrossForce(v, m.link_inertia[i] * v);
+    if (ws.composite_massive[i]) {
+      ws.pA[i] = CrossForce(v, ws.I_composite[i] * v);
     } else {
       ws.pA[i].setZero();
     }
     if (!f_ext.empty()) ws.pA[i] -= f_ext[i];
     if (IsPrescribed(m, ws, i))
       ws.c[i][PrescribedAxis(m, i)] += m.prescribed[m.link_prescribed[i]].Acceleration(s.time);
+    if (const LinkIndex p = m.link_parent[i]; p != kWorld && ws.member[p])
+      ws.X_up[i] = kin.X_link_parent[i] * ws.X_member[p];
   }
 }
 
 // Pass 2 for a spherical primitive. With S = [1; 0] and I^A = [A B; B^T C], U = I^A S is
 // the left block column, D = A, and I^a has only its linear block M = C - B^T A^-1 B, so
-// that I^a c = [0; M c_lin].
-void AbaBallInertia(const Model& m, const Kinematics& kin, const Eigen::VectorXd& tau, LinkIndex i,
-                    AbaWorkspace& ws) {
+// that I^a c = [0; M c_lin]. `p` is the link's parent in the passes, X the transform from it.
+void AbaBallInertia(const Model& m, const SpatialTransform& X, LinkIndex p,
+                    const Eigen::VectorXd& tau, LinkIndex i, AbaWorkspace& ws) {
   const Matrix6d& IA = ws.IA[i];
   ws.Dinv3[i] = IA.topLeftCorner<3, 3>().inverse();
   ws.u3[i] = tau.segment<3>(m.link_v[i]) - ws.pA[i].head<3>();
-  const LinkIndex p = m.link_parent[i];
   if (p == kWorld) return;
   const Eigen::Matrix3d B = IA.topRightCorner<3, 3>();
   const Eigen::Matrix3d M = IA.bottomRightCorner<3, 3>() - B.transpose() * (ws.Dinv3[i] * B);
   Vector6d pa = ws.pA[i] + IA.leftCols<3>() * (ws.Dinv3[i] * ws.u3[i]);
   pa.tail<3>() += M * ws.c[i].tail<3>();
-  AddLinearInertiaToParent(kin.X_link_parent[i], M, ws.IA[p]);
-  ws.pA[p] += kin.X_link_parent[i].InverseForce(pa);
+  AddLinearInertiaToParent(X, M, ws.IA[p]);
+  ws.pA[p] += X.InverseForce(pa);
 }
 
 // Pass 2 for a revolute or prismatic primitive, S = e_a: U = I^A e_a is a column of I^A,
 // D = I^A_aa and u = tau - p^A_a.
-void AbaAxisInertia(const Model& m, const Kinematics& kin, const Eigen::VectorXd& tau, LinkIndex i,
-                    AbaWorkspace& ws) {
+void AbaAxisInertia(const Model& m, const SpatialTransform& X, LinkIndex p,
+                    const Eigen::VectorXd& tau, LinkIndex i, AbaWorkspace& ws) {
   const int a = PrimitiveAxis(m.link_primitive[i]);
   const Matrix6d& IA = ws.IA[i];
   const auto U = IA.col(a);
   ws.D1[i] = IA(a, a);
   ws.u1[i] = tau[m.link_v[i]] - ws.pA[i][a];
-  const LinkIndex p = m.link_parent[i];
   if (p == kWorld) return;
   // I^a = I^A - (U / D) U^T.
   const Vector6d U_D = U / ws.D1[i];
@@ -198,50 +282,57 @@ void AbaAxisInertia(const Model& m, const Kinematics& kin, const Eigen::VectorXd
   for (int col = 0; col < 6; ++col) Ia.col(col) = IA.col(col) - U_D * U[col];
   Vector6d pa = ws.pA[i] + U * (ws.u1[i] / ws.D1[i]);
   pa += Ia * ws.c[i];
-  AddInertiaToParent(kin.X_link_parent[i], Ia, ws.IA[p]);
-  ws.pA[p] += kin.X_link_parent[i].InverseForce(pa);
+  AddInertiaToParent(X, Ia, ws.IA[p]);
+  ws.pA[p] += X.InverseForce(pa);
 }
 
 // Pass 2: articulated inertias and bias forces from the leaves to the roots,
 // p^a = p^A + I^a c + U D^-1 u with I^a = I^A - U D^-1 U^T (Featherstone Table 7.1), by
-// the kernel of each primitive. Prescribed links are rigid in the articulated-body sense
-// (k = 0).
+// the kernel of each primitive, over the composite roots (members are in their roots'
+// inertias). Prescribed links are rigid in the articulated-body sense (k = 0).
 void AbaInertiaPass(const Model& m, const Kinematics& kin, const Eigen::VectorXd& tau,
                     AbaWorkspace& ws) {
   for (LinkIndex i = m.nlink() - 1; i >= 0; --i) {
+    if (ws.member[i]) continue;
     const bool prescribed = IsPrescribed(m, ws, i);
     const int k = prescribed ? 0 : ws.nv[i];
-    const LinkIndex p = m.link_parent[i];
+    const LinkIndex p = PassParent(m, ws, i);
+    const SpatialTransform& X = PassTransform(m, kin, ws, i);
     if (IsBall(m, i, k)) {
-      AbaBallInertia(m, kin, tau, i, ws);
+      AbaBallInertia(m, X, p, tau, i, ws);
     } else if (IsFree(m, i, k)) {
       // With S = 1, I^a = 0 and p^a = tau: the parent (if any) only sees the joint's load.
       // I^A is symmetric positive definite: factored once by a fixed-size Cholesky, solved
       // with one vector in pass 3. (The factor is kept as a plain matrix: a vector of
       // Eigen::LLT objects copies their uninitialised status when it grows.)
       ws.L6[i] = Eigen::LLT<Matrix6d>(ws.IA[i]).matrixL();
-      if (p != kWorld) ws.pA[p] += kin.X_link_parent[i].InverseForce(tau.segment<6>(m.link_v[i]));
+      if (p != kWorld) ws.pA[p] += X.InverseForce(tau.segment<6>(m.link_v[i]));
     } else if (k == 1) {
-      AbaAxisInertia(m, kin, tau, i, ws);
+      AbaAxisInertia(m, X, p, tau, i, ws);
     } else if (p != kWorld) {
       // No active freedom: I^a = I^A and p^a = p^A + I^A c, where c = 0 unless prescribed.
       if (prescribed) {
-        ws.pA[p] += kin.X_link_parent[i].InverseForce(Vector6d(ws.pA[i] + ws.IA[i] * ws.c[i]));
+        ws.pA[p] += X.InverseForce(Vector6d(ws.pA[i] + ws.IA[i] * ws.c[i]));
       } else {
-        ws.pA[p] += kin.X_link_parent[i].InverseForce(ws.pA[i]);
+        ws.pA[p] += X.InverseForce(ws.pA[i]);
       }
-      AddInertiaToParent(kin.X_link_parent[i], ws.IA[i], ws.IA[p]);
+      AddInertiaToParent(X, ws.IA[i], ws.IA[p]);
     }
   }
 }
 
-// Pass 3: joint and link accelerations from the roots outward.
+// Pass 3: joint and link accelerations from the roots outward; a member moves with its root.
 void AbaAccelerationPass(const Model& m, const State& s, const Kinematics& kin,
                          const Eigen::VectorXd& tau, AbaWorkspace& ws, Eigen::VectorXd& qdd) {
   qdd.setZero(m.nv);
   for (LinkIndex i = 0; i < m.nlink(); ++i) {
-    const LinkIndex p = m.link_parent[i];
-    Vector6d ai = (p == kWorld ? Vector6d::Zero() : kin.X_link_parent[i].Motion(ws.a[p])) + ws.c[i];
+    if (ws.member[i]) {
+      ws.a[i] = ws.X_member[i].Motion(ws.a[ws.composite_root[i]]);
+      continue;
+    }
+    const LinkIndex p = PassParent(m, ws, i);
+    Vector6d ai =
+        (p == kWorld ? Vector6d::Zero() : PassTransform(m, kin, ws, i).Motion(ws.a[p])) + ws.c[i];
     const int k = ws.nv[i];
     const int iv = m.link_v[i];
     if (IsPrescribed(m, ws, i)) {
@@ -268,21 +359,57 @@ void AbaAccelerationPass(const Model& m, const State& s, const Kinematics& kin,
   }
 }
 
+// The wrench each link's primitive transmits into it, f = I^A a + p^A for a root (its
+// composite and what hangs below); for a member, its own rigid-body equation plus what it
+// transmits on to its children (Newton-Euler within the composite, leaves first).
+void AbaJointWrenches(const Model& m, const Kinematics& kin, const std::vector<Vector6d>& f_ext,
+                      const AbaWorkspace& ws, std::vector<Vector6d>& f) {
+  const int n = m.nlink();
+  f.resize(n);
+  for (LinkIndex i = 0; i < n; ++i) {
+    if (!ws.member[i]) {
+      f[i] = ws.IA[i] * ws.a[i] + ws.pA[i];
+      continue;
+    }
+    f[i] = m.link_inertia[i] * ws.a[i];
+    if (m.link_body[i] >= 0) f[i] += CrossForce(kin.v_link[i], m.link_inertia[i] * kin.v_link[i]);
+    if (!f_ext.empty()) f[i] -= f_ext[i];
+  }
+  if (ws.nmembers == 0) return;
+  for (LinkIndex i = n - 1; i >= 0; --i) {
+    const LinkIndex p = m.link_parent[i];
+    if (p != kWorld && ws.member[p]) f[p] += kin.X_link_parent[i].InverseForce(f[i]);
+  }
+}
+
 }  // namespace
+
+void UpdateComposites(const Model& m, const State& s, const Kinematics& kin, AbaWorkspace& ws) {
+  const int n = m.nlink();
+  ws.nv.resize(n), ws.member.resize(n), ws.composite_root.resize(n), ws.X_member.resize(n);
+  ws.I_composite.resize(n), ws.composite_massive.resize(n);
+  // The active degrees of freedom of each link (locks are fixed during an evaluation).
+  for (LinkIndex i = 0; i < n; ++i) ws.nv[i] = ActiveNv(m, s, i);
+  if (!CompositesCurrent(s, ws)) BuildComposites(m, s, kin, ws);
+}
 
 void ForwardDynamics(const Model& m, const State& s, const Kinematics& kin,
                      const Eigen::VectorXd& tau, const std::vector<Vector6d>& f_ext,
                      AbaWorkspace& ws, Eigen::VectorXd& qdd, std::vector<Vector6d>* a_link,
                      std::vector<Vector6d>* f_joint) {
-  PrepareAba(m, s, ws);
+  PrepareAba(m, s, kin, ws);
   AbaVelocityPass(m, s, kin, f_ext, ws);
   AbaInertiaPass(m, kin, tau, ws);
   AbaAccelerationPass(m, s, kin, tau, ws, qdd);
-  if (f_joint) {
-    f_joint->resize(m.nlink());
-    for (LinkIndex i = 0; i < m.nlink(); ++i) (*f_joint)[i] = ws.IA[i] * ws.a[i] + ws.pA[i];
+  if (f_joint) AbaJointWrenches(m, kin, f_ext, ws, *f_joint);
+  // Handed over by a swap once both have their size (pass 3 writes every entry of ws.a).
+  if (a_link) {
+    if (a_link->size() == ws.a.size()) {
+      a_link->swap(ws.a);
+    } else {
+      *a_link = ws.a;
+    }
   }
-  if (a_link) *a_link = ws.a;
 }
 
 Eigen::VectorXd ForwardDynamics(const Model& m, const State& s, const Kinematics& kin,

@@ -280,16 +280,75 @@ void ApplyRestraintLoads(const Model& m, const Kinematics& kin, size_t ri,
 
 }  // namespace
 
-void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin,
-                        ElementLoads& loads) {
+namespace {
+
+// Whether restraint r acts within one composite: its joint is locked (JOINT), or its two
+// frames are on links of one composite body.
+bool WithinComposite(const State& s, const AbaWorkspace& ws, const Restraint& r) {
+  if (r.kind == RestraintKind::kJoint) return s.locked[r.joint];
+  return SameComposite(ws, r.frame1.link, r.frame2.link);
+}
+
+// The velocity coordinates a JOINT restraint loads: those of its joint's primitives.
+void JointVelocityRange(const Model& m, JointIndex j, int& first, int& count) {
+  const LinkIndex l0 = m.joint_first_link[j], l1 = l0 + m.joint_nlinks[j] - 1;
+  first = m.link_v[l0];
+  count = m.link_v[l1] + PrimitiveNv(m.link_primitive[l1]) - first;
+}
+
+}  // namespace
+
+void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin, ElementLoads& loads,
+                        const AbaWorkspace* composites) {
   loads.component.resize(m.restraint_components.size());
   loads.restraint_segments.resize(m.restraint_components.size());
   loads.restraint_direction_segment.resize(m.restraints.size());
+  loads.frozen.resize(m.restraints.size());
   // The coordinates the components read, their rates and loads: reused across restraints
   // and evaluations (ElementLoads' workspace).
   std::vector<double>&x = loads.restraint_x, &xd = loads.restraint_xd, &Q = loads.restraint_Q;
   RestraintGeometry g;
   for (size_t ri = 0; ri < m.restraints.size(); ++ri) {
+    const Restraint& r = m.restraints[ri];
+    const LinkIndex l1 = r.frame1.link, l2 = r.frame2.link;
+    FrozenRestraint* frozen = nullptr;
+    if (composites && WithinComposite(s, *composites, r)) {
+      frozen = &loads.frozen[ri];
+      const double ramp = RampFactor(r, s.time);
+      const bool scaled = !s.restraint_scale_rotational.empty();
+      const double k_rot = scaled ? s.restraint_scale_rotational[ri] : 1.0;
+      const double k_tra = scaled ? s.restraint_scale_translational[ri] : 1.0;
+      if (frozen->generation == composites->composite_generation && frozen->ramp == ramp &&
+          frozen->scale_rotational == k_rot && frozen->scale_translational == k_tra) {
+        // Reused: loads.component and the hysteresis states keep what they were.
+        if (r.kind == RestraintKind::kJoint) {
+          for (int k = 0; k < frozen->tau_count; ++k)
+            loads.tau[frozen->tau_first + k] += frozen->tau[k];
+        } else {
+          if (l1 != kWorld) loads.f_ext[l1] += frozen->f1;
+          if (l2 != kWorld && l2 != l1) loads.f_ext[l2] += frozen->f2;
+        }
+        loads.dissipation_power += frozen->dissipation;
+        if (frozen->guarded) loads.gimbal_guarded.push_back(static_cast<int>(ri));
+        continue;
+      }
+      // Evaluated below with its own loads set apart, which are then kept.
+      frozen->generation = composites->composite_generation;
+      frozen->ramp = ramp, frozen->scale_rotational = k_rot, frozen->scale_translational = k_tra;
+      if (r.kind == RestraintKind::kJoint) {
+        JointVelocityRange(m, r.joint, frozen->tau_first, frozen->tau_count);
+        for (int k = 0; k < frozen->tau_count; ++k) {
+          std::swap(frozen->tau[k], loads.tau[frozen->tau_first + k]);
+          loads.tau[frozen->tau_first + k] = 0.0;
+        }
+      } else {
+        if (l1 != kWorld) frozen->f1 = loads.f_ext[l1], loads.f_ext[l1].setZero();
+        if (l2 != kWorld && l2 != l1) frozen->f2 = loads.f_ext[l2], loads.f_ext[l2].setZero();
+      }
+      std::swap(frozen->dissipation, loads.dissipation_power);
+      loads.dissipation_power = 0.0;
+    }
+    const size_t guarded_before = loads.gimbal_guarded.size();
     // The geometry is reused from restraint to restraint: every path sets what its load map
     // reads, and the fields read with their defaults are reset here.
     g.bend_scale = 1.0;
@@ -298,6 +357,22 @@ void CalcRestraintLoads(const Model& m, const State& s, const Kinematics& kin,
     CalcRestraintCoordinates(m, s, kin, ri, g, x, xd, loads);
     CalcComponentLoads(m, s, ri, g, x, xd, Q, loads);
     ApplyRestraintLoads(m, kin, ri, g, Q, loads);
+    if (!frozen) continue;
+    // Keep this restraint's own loads (the set-apart sums were swapped into `frozen`) and
+    // put the sums back.
+    frozen->guarded = loads.gimbal_guarded.size() > guarded_before;
+    if (r.kind == RestraintKind::kJoint) {
+      for (int k = 0; k < frozen->tau_count; ++k) {
+        std::swap(frozen->tau[k], loads.tau[frozen->tau_first + k]);
+        loads.tau[frozen->tau_first + k] += frozen->tau[k];
+      }
+    } else {
+      if (l1 != kWorld) std::swap(frozen->f1, loads.f_ext[l1]), loads.f_ext[l1] += frozen->f1;
+      if (l2 != kWorld && l2 != l1)
+        std::swap(frozen->f2, loads.f_ext[l2]), loads.f_ext[l2] += frozen->f2;
+    }
+    std::swap(frozen->dissipation, loads.dissipation_power);
+    loads.dissipation_power += frozen->dissipation;
   }
 }
 

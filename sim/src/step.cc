@@ -50,6 +50,8 @@ void ApplyPrescribedPositions(const Model& m, double t, State& s) {
 
 void CalcDynamics(const Model& m, const State& s, Data& d) {
   ForwardKinematics(m, s, d.kin);
+  // The composite bodies first: the restraints within one are evaluated once (forces.h).
+  UpdateComposites(m, s, d.kin, d.aba);
   ElementLoads& L = d.loads;
   L.f_ext.assign(m.nlink(), Vector6d::Zero());
   L.tau.setZero(m.nv);
@@ -57,8 +59,8 @@ void CalcDynamics(const Model& m, const State& s, Data& d) {
   L.dissipation_power = 0.0;
   L.gimbal_guarded.clear();
   L.gimbal_guarded.reserve(m.restraints.size());  // never grown by a step
-  CalcRestraintLoads(m, s, d.kin, L);
-  CalcContactLoads(m, s, d.kin, L, d.contact_cache);
+  CalcRestraintLoads(m, s, d.kin, L, d.aba.merge_locked ? &d.aba : nullptr);
+  CalcContactLoads(m, s, d.kin, L, d.contact_cache, d.aba.merge_locked ? &d.aba : nullptr);
   CalcFieldForces(m, d.kin, s.time, d.f_field);
   d.f_total.resize(m.nlink());
   for (LinkIndex i = 0; i < m.nlink(); ++i) d.f_total[i] = d.f_field[i] + L.f_ext[i];
@@ -491,6 +493,7 @@ std::string IntegrateRungeKutta4(const Model& m, State& s, Data& d, double t0) {
   const double dt = m.time_step;
   IntegratorWorkspace& w = d.integrator;
   Data& stage = d.rk4_stage.Get();
+  stage.aba.merge_locked = d.aba.merge_locked;
   w.s0 = s;
   w.stage = s;
   PositionDerivative(m, s.q, s.v, w.dq[0]);

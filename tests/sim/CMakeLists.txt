@@ -2,6 +2,7 @@ add_executable(manikin_sim_tests
   compile_rejects_test.cc
   compile_test.cc
   compile_tree_test.cc
+  composite_test.cc
   h_ped50el_test.cc
   contact_test.cc
   dynamics_kernels_test.cc

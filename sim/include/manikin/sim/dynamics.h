@@ -8,6 +8,7 @@
 // velocity and acceleration; their primitives are treated as fixed.
 
 #include <Eigen/Dense>
+#include <utility>
 #include <vector>
 
 #include "manikin/sim/model.h"
@@ -18,6 +19,10 @@ struct Kinematics {
   std::vector<SpatialTransform> X_link_parent;  // parent link frame -> link frame
   std::vector<SpatialTransform> X_link_world;   // reference space -> link frame
   std::vector<Vector6d> v_link;                 // spatial velocity, link coordinates
+  // The joint transforms of links without active freedom (locked, fixed) are kept from
+  // evaluation to evaluation while their coordinates stay as in q_kept.
+  std::vector<char> kept;  // (nlink) X_link_parent is X_J(q_kept) X_tree
+  Eigen::VectorXd q_kept;  // (nq)
 };
 
 // The primitive's joint transform X_J(q): input frame -> link frame.
@@ -48,7 +53,44 @@ struct AbaWorkspace {
   std::vector<Matrix6d> L6;  // free primitives: Cholesky factor (lower) of I^A
   // One-axis primitives (revolute, prismatic; S = e_axis): the scalars D and u.
   std::vector<double> D1, u1;
+
+  // Composite bodies (docs/theory/dynamics.md, "Composite bodies"). A link without active
+  // freedom below another link (its joint locked, or a bracket) moves rigidly with its
+  // nearest ancestor that has freedom, its composite root, as a *member* of it. With
+  // merge_locked, the articulated-body passes run over the roots only: a root carries the
+  // inertia of its members, and the members' loads, accelerations and transmitted wrenches
+  // are carried over by their constant transforms. The result equals the link-by-link
+  // passes to round-off (off: the reference a test compares against). The composites are
+  // built for the lock state in `composite_locked` and rebuilt at the step a joint is
+  // locked or released (a fracture splits them), into the same storage.
+  bool merge_locked = true;
+  bool composite_built = false;
+  bool composite_merged = false;       // built with merge_locked
+  std::vector<bool> composite_locked;  // (njoint) the lock state they were built for
+  Eigen::VectorXd composite_q;         // (nq) and the positions (members' are read)
+  std::vector<std::pair<int, int>> composite_q_ranges;  // members' [first, end) in q
+  std::vector<char> member;                             // (nlink) 1: a member of composite_root
+  std::vector<LinkIndex> composite_root;   // (nlink) the root a link moves with (itself)
+  std::vector<SpatialTransform> X_member;  // (nlink) members: root frame -> member frame
+  std::vector<Matrix6d> I_composite;       // (nlink) roots: own and members' inertia
+  std::vector<char> composite_massive;     // (nlink) roots: the composite has mass
+  std::vector<SpatialTransform> X_up;      // (nlink) roots below a member: parent's root
+                                           //   frame -> link frame, this evaluation
+  int nmembers = 0;                        // links merged into a root
+  int composite_generation = 0;            // counts the builds (element caches key on it)
 };
+
+// Brings the composites of `ws` up to date with the lock state and positions of `state`
+// (`kin` at that state): a no-op when they are, a rebuild into the same storage when not.
+// ForwardDynamics calls it; the step calls it before the loads, so that the restraints can
+// tell which of them act within one composite (forces.h).
+void UpdateComposites(const Model& model, const State& state, const Kinematics& kin,
+                      AbaWorkspace& ws);
+// Whether links a and b (not the reference space) move as one rigid body in the composites
+// of `ws` (after UpdateComposites).
+inline bool SameComposite(const AbaWorkspace& ws, LinkIndex a, LinkIndex b) {
+  return a >= 0 && b >= 0 && ws.composite_root[a] == ws.composite_root[b];
+}
 
 // Generalised accelerations `qdd` (nv) for generalised forces `tau` (nv) and external link
 // forces, through the workspace `ws`. Optionally the spatial acceleration of every link

@@ -3,6 +3,7 @@
 // frame kinematics, wrench application and the restraint loads.
 
 #include <Eigen/Dense>
+#include <array>
 #include <vector>
 
 #include "manikin/core/characteristic.h"
@@ -36,6 +37,21 @@ struct ComponentResult {
   CharacteristicLoad load;  // carried load by part, after the ramp factor [N | N*m]
 };
 
+// A restraint acting within one composite body (dynamics.h, AbaWorkspace): its two frames
+// (or its locked joint) cannot move, so its coordinates, loads and states stay what the
+// evaluation that found it so computed. Its wrenches (link coordinates), generalised
+// forces and power are kept here and added again, until the composites are rebuilt (a joint
+// is released) or the restraint's ramp or stiffness factors change.
+struct FrozenRestraint {
+  int generation = -1;  // AbaWorkspace::composite_generation it holds for; -1: none
+  double ramp = 1.0, scale_rotational = 1.0, scale_translational = 1.0;  // [-] as computed
+  Vector6d f1 = Vector6d::Zero(), f2 = Vector6d::Zero();  // on frame 1's and frame 2's links
+  std::array<double, 6> tau{};                            // on the joint's coordinates
+  int tau_first = 0, tau_count = 0;                       // (JOINT) their velocity indices
+  double dissipation = 0.0;                               // [W]
+  bool guarded = false;                                   // the Cardan map was guarded
+};
+
 // Everything the element loads produce in one evaluation.
 struct ElementLoads {
   std::vector<Vector6d> f_ext;              // (nlink) external spatial forces, link coordinates
@@ -66,6 +82,7 @@ struct ElementLoads {
   // the lookups at slowly moving deflections are O(1). They never change a value.
   std::vector<CharacteristicSegments> restraint_segments;
   std::vector<uint32_t> restraint_direction_segment;
+  std::vector<FrozenRestraint> frozen;  // (nrestraint) restraints within one composite
 };
 
 // A surface placed in the reference space for this evaluation (the member of its kind).
@@ -105,6 +122,10 @@ struct ContactCache {
   std::vector<double> travel;
   // [m] (npairs) the pair is tested again once travel[a] + travel[b] reaches this.
   std::vector<double> due_travel;
+  // (npairs) a pair found apart with both surfaces on one composite body (dynamics.h):
+  // the AbaWorkspace::composite_generation it was found in, so that it is not tested again
+  // while those composites last (its surfaces cannot move against each other); -1: none.
+  std::vector<int> apart_in_composite;
   std::vector<int> links;                // links carrying a surface of a pair
   std::vector<SpatialTransform> X_prev;  // (nlink) link poses of the last evaluation
   std::vector<double> moved_origin;      // [m] (nlink) this evaluation's origin displacement
@@ -123,15 +144,21 @@ struct ContactCache {
 
 // Adds the loads of every restraint at `state` to `loads` (f_ext, tau), evaluating the
 // characteristics against state.hysteresis and storing the updated states in
-// loads.hysteresis (the caller commits them after an accepted step).
+// loads.hysteresis (the caller commits them after an accepted step). With `composites`
+// (up to date for `state`, UpdateComposites), a restraint within one composite body is
+// evaluated once and then reused (FrozenRestraint): the same loads to round-off, since its
+// deflections do not change and its rates are zero.
 void CalcRestraintLoads(const Model& model, const State& state, const Kinematics& kin,
-                        ElementLoads& loads);
+                        ElementLoads& loads, const AbaWorkspace* composites = nullptr);
 
 // Adds the loads of every contact pair that touches (CONTACT.MB_MB; docs/theory/contacts.md):
 // a broad phase over the pairs' bounding boxes, the pair's geometry
 // query, the characteristic on the penetration, damping and regularised Coulomb friction.
+// With `composites` (up to date for `state`), a pair apart within one composite body is
+// not tested again until the composites change.
 void CalcContactLoads(const Model& model, const State& state, const Kinematics& kin,
-                      ElementLoads& loads, ContactCache& cache);
+                      ElementLoads& loads, ContactCache& cache,
+                      const AbaWorkspace* composites = nullptr);
 
 // Where a contact pair stands, for the initial-contact report (docs/theory/contacts.md,
 // "Initial distances").
