@@ -34,9 +34,12 @@ FrameMotion CalcFrameMotion(const Kinematics& kin, const AttachedFrame& f) {
 void ApplyForce(const Kinematics& kin, LinkIndex link, const Eigen::Vector3d& p_W,
                 const Eigen::Vector3d& F_W, std::vector<Vector6d>& f_ext) {
   if (link == kWorld) return;
-  Vector6d f_W;
-  f_W << p_W.cross(F_W), F_W;
-  f_ext[link] += kin.X_link_world[link].Force(f_W);
+  // X.Force([p x F; F]) with the moment about the link origin taken at once,
+  // p x F - r x F = (p - r) x F, without the 6-vector in between.
+  const SpatialTransform& X = kin.X_link_world[link];
+  Vector6d& f = f_ext[link];
+  f.head<3>().noalias() += X.E * (p_W - X.r).cross(F_W);
+  f.tail<3>().noalias() += X.E * F_W;
 }
 
 void ApplyTorque(const Kinematics& kin, LinkIndex link, const Eigen::Vector3d& tau_W,

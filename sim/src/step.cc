@@ -3,7 +3,9 @@
 
 #include "manikin/sim/step.h"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <utility>
 
@@ -27,6 +29,18 @@ double Pick(const Eigen::Vector3d& v, int component) {
   if (component == 3) return v.norm();
   if (component == 4) return std::hypot(v.x(), v.y());
   return v[component];
+}
+
+// Whether every entry is finite, in one pass of integer operations that the compiler
+// vectorises: a double is infinite or NaN exactly when its exponent bits are all set.
+// (Eigen's allFinite stops at the first entry that is not and runs several times longer on
+// the model's 200 coordinates, three times a step.)
+bool AllFinite(const Eigen::VectorXd& x) {
+  constexpr uint64_t kExponent = 0x7ff0000000000000ULL;
+  uint64_t bad = 0;
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    bad |= (std::bit_cast<uint64_t>(x[i]) & kExponent) == kExponent;
+  return bad == 0;
 }
 
 // Prescribed positions and velocities at time t override the integrated ones (accelerations
@@ -507,9 +521,9 @@ std::string IntegrateRungeKutta4(const Model& m, State& s, Data& d, double t0) {
     x.v = w.s0.v + h[k - 1] * w.dv[k - 1];
     x.time = t0 + h[k - 1];
     const Data& last = k == 1 ? d : stage;
-    if (!x.q.allFinite() || !x.v.allFinite()) return DescribeBlowUp(m, last, x.time, k + 1);
+    if (!AllFinite(x.q) || !AllFinite(x.v)) return DescribeBlowUp(m, last, x.time, k + 1);
     CalcDynamics(m, x, stage);
-    if (!stage.qdd.allFinite()) return DescribeBlowUp(m, stage, x.time, k + 1);
+    if (!AllFinite(stage.qdd)) return DescribeBlowUp(m, stage, x.time, k + 1);
     w.dv[k] = stage.qdd;
     ZeroLockedVelocities(m, x.locked, w.dv[k]);
     PositionDerivative(m, x.q, x.v, w.dq[k]);
@@ -571,7 +585,7 @@ std::string FinishStep(const Model& m, State& s, Data& d) {
   const double dissipation = d.loads.dissipation_power;
 
   if (!m.runge_kutta) {
-    if (!d.qdd.allFinite()) return DescribeBlowUp(m, d, t0, 0);
+    if (!AllFinite(d.qdd)) return DescribeBlowUp(m, d, t0, 0);
     IntegrateEuler(m, s, d, t0);
   } else if (std::string err = IntegrateRungeKutta4(m, s, d, t0); !err.empty()) {
     return err;
@@ -586,7 +600,7 @@ std::string FinishStep(const Model& m, State& s, Data& d) {
   s.contact_offset.swap(d.loads.contact_offset);
 
   if (deep_pair >= 0) return DescribeDeepPair(m, deep_pair, t0);
-  if (!s.q.allFinite() || !s.v.allFinite()) return DescribeBlowUp(m, d, t0, 0);
+  if (!AllFinite(s.q) || !AllFinite(s.v)) return DescribeBlowUp(m, d, t0, 0);
   return "";
 }
 

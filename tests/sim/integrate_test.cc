@@ -10,6 +10,8 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <string>
+#include <utility>
 
 #include "deck_test_util.h"
 #include "manikin/sim/step.h"
@@ -225,8 +227,8 @@ TEST(IntegrateTest, LockedJointHoldsUntilReleased) {
 
 // A restraint far too stiff for the step: under RUNGE_KUTTA a stage goes non-finite. The
 // step says so (time, stage, the restraint with its deck line) instead of throwing.
-TEST(IntegrateTest, RungeKuttaBlowUpIsReported) {
-  const auto c = CompileText(Header("RUNGE_KUTTA", 1e-3) + R"(<SYSTEM.MODEL NAME="S">
+std::string StiffSlideDeck(const char* method) {
+  return Header(method, 1e-3) + R"(<SYSTEM.MODEL NAME="S">
 <BODY.RIGID NAME="M" MASS="1" INERTIA="0.01 0.01 0.01 0 0 0"/>
 <JOINT.TRAN NAME="Slide"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="M"/></JOINT.TRAN>
 <INITIAL.JOINT_POS JOINT="Slide" D1="0.01"/>
@@ -239,14 +241,23 @@ TEST(IntegrateTest, RungeKuttaBlowUpIsReported) {
 ]]></TABLE></FUNCTION.XY>
 </SYSTEM.MODEL>
 </MADYMO>
-)");
-  ASSERT_TRUE(c.model) << Lines(c.diag);
-  const Model& m = *c.model;
+)";
+}
+
+// Steps until a step reports; returns the report and the number of steps.
+std::pair<std::string, int> StepUntilReport(const Model& m) {
   State s = MakeInitialState(m);
   Data d;
   std::string err;
   int steps = 0;
   while (err.empty() && steps < 10000) err = Step(m, s, d), ++steps;
+  return {err, steps};
+}
+
+TEST(IntegrateTest, RungeKuttaBlowUpIsReported) {
+  const auto c = CompileText(StiffSlideDeck("RUNGE_KUTTA"));
+  ASSERT_TRUE(c.model) << Lines(c.diag);
+  const auto [err, steps] = StepUntilReport(*c.model);
   ASSERT_FALSE(err.empty()) << "the stiff restraint never blew up";
   EXPECT_NE(err.find("the solution became non-finite at t = "), std::string::npos) << err;
   EXPECT_NE(err.find("(RUNGE_KUTTA stage "), std::string::npos) << err;
@@ -254,6 +265,19 @@ TEST(IntegrateTest, RungeKuttaBlowUpIsReported) {
       err.find("the element with the largest power is the restraint 'Stiff_res' (deck.xml:8)"),
       std::string::npos)
       << err;
+  EXPECT_LT(steps, 1000);
+}
+
+// The same under EULER: the first step whose accelerations or coordinates are infinite or
+// NaN is reported, with the restraint that drove it, and no later one is taken.
+TEST(IntegrateTest, EulerBlowUpIsReported) {
+  const auto c = CompileText(StiffSlideDeck("EULER"));
+  ASSERT_TRUE(c.model) << Lines(c.diag);
+  const auto [err, steps] = StepUntilReport(*c.model);
+  ASSERT_FALSE(err.empty()) << "the stiff restraint never blew up";
+  EXPECT_NE(err.find("the solution became non-finite at t = "), std::string::npos) << err;
+  EXPECT_EQ(err.find("RUNGE_KUTTA"), std::string::npos) << err;
+  EXPECT_NE(err.find("'Stiff_res' (deck.xml:8)"), std::string::npos) << err;
   EXPECT_LT(steps, 1000);
 }
 
