@@ -98,13 +98,13 @@ bool EvalPair(const Body& A, const Body& B, const SurfacePoint& sa, const Surfac
   st->gb = B.R * sb.g;
   st->gna = st->ga.norm();
   st->gnb = st->gb.norm();
-  st->Na = st->ga / st->gna;
-  st->Nb = st->gb / st->gnb;
+  st->Na = st->ga * (1.0 / st->gna);
+  st->Nb = st->gb * (1.0 / st->gnb);
   // The normals must stay roughly antiparallel, otherwise u is meaningless.
   if (!(st->Na.dot(st->Nb) < 0.0)) return false;
   const Vector3d m = st->Na - st->Nb;
   st->m_norm = m.norm();
-  st->u = m / st->m_norm;
+  st->u = m * (1.0 / st->m_norm);
   TangentBasis(st->u, &st->t1, &st->t2);
   const Vector3d s = st->Na + st->Nb;
   const Vector3d d = st->pb - st->pa;

@@ -174,9 +174,10 @@ inline bool ProjectAndEvaluate(const Shape& s, const Vector3d& x, SurfacePoint* 
   if (!(sum > 1e-280) || !std::isfinite(sum)) return false;
   // On the ray, F(x) = sum^(1/n) is 1-homogeneous: x / F is on the surface.
   const double F = RootN(sum, s);
-  const double F_nm2 = s.n_int == 2 ? 1.0 : sum / (F * F);  // F^(n-2)
-  u /= F;
-  t /= F_nm2;
+  // u / F and t / F^(n-2), by reciprocals (one division instead of six).
+  const double inv_F = 1.0 / F;
+  u *= inv_F;
+  if (s.n_int != 2) t *= (F * F) / sum;  // 1 / F^(n-2); F^(n-2) = 1 for n = 2
   out->y = u.cwiseProduct(s.a);
   out->g = s.n * u.cwiseProduct(t).cwiseProduct(s.inv_a);
   out->h = s.n * (s.n - 1.0) * t.cwiseProduct(s.inv_a).cwiseProduct(s.inv_a);
