@@ -1,8 +1,9 @@
 #include "manikin/sim/model.h"
 
 #include <limits>
-
 #include <stdexcept>
+
+#include "manikin/sim/integrate.h"
 
 namespace manikin::sim {
 
@@ -132,6 +133,9 @@ State MakeInitialState(const Model& model) {
   s.v = model.v0;
   s.locked = model.joint_locked0;
   if (static_cast<int>(s.locked.size()) < model.njoint()) s.locked.resize(model.njoint(), false);
+  // A locked joint starts at rest, whatever INITIAL.JOINT_VEL gives it (the kinematics
+  // ignores the velocities of locked joints; the state says so too).
+  if (s.v.size() == model.nv) ZeroLockedVelocities(model, s.locked, s.v);
   s.time = model.time_start;
   s.hysteresis.assign(model.nhysteresis, HysteresisState{});
   const size_t nsw = model.switches.size();

@@ -177,6 +177,8 @@ void CalcRestraintCoordinates(const Model& m, const State& s, const Kinematics& 
   switch (r.kind) {
     case RestraintKind::kJoint:
       CalcJointDofs(m, s.q, s.v, r.joint, x, xd, g.ball);
+      // A locked joint does not move, whatever its velocity coordinates hold.
+      if (s.locked[r.joint]) std::fill(xd.begin(), xd.end(), 0.0);
       break;
     case RestraintKind::kSixDof:
       if (r.on_ball_joint) {

@@ -236,5 +236,46 @@ TEST(CompositeTest, FrozenRestraintsFollowTheirRampAndTheRelease) {
   EXPECT_GT(std::abs(d.loads.component[3].load.total), 0.1);
 }
 
+// A locked joint given an initial velocity starts at rest: the state has zero velocities
+// there, and its damped RESTRAINT.JOINT reads a zero rate (no damping load) both merged
+// and link by link.
+TEST(CompositeTest, ALockedJointWithAnInitialVelocityStartsAtRest) {
+  const auto c = testing::CompileText(R"(<MADYMO>
+<CONTROL_ANALYSIS.TIME TIME_END="0.01" TIME_STEP="1e-4"/>
+<SYSTEM.MODEL NAME="S">
+<BODY.RIGID NAME="A" MASS="2" CENTRE_OF_GRAVITY="0 0 -0.1" INERTIA="0.02 0.02 0.01 0 0 0"/>
+<BODY.RIGID NAME="B" MASS="1" CENTRE_OF_GRAVITY="0.1 0 0" INERTIA="0.01 0.01 0.005 0 0 0"/>
+<JOINT.FREE NAME="Root_jnt"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="A"/></JOINT.FREE>
+<JOINT.REVO NAME="Hinge_jnt"><CRDSYS_OBJECT_1.MB BODY="A" POS="0 0 -0.2"/><CRDSYS_OBJECT_2.MB BODY="B"/></JOINT.REVO>
+<INITIAL.JOINT_STATUS JOINT="Hinge_jnt" STATUS="LOCK"/>
+<INITIAL.JOINT_POS JOINT="Hinge_jnt" R1="0.3"/>
+<INITIAL.JOINT_VEL JOINT="Hinge_jnt" V4="5"/>
+<CHARACTERISTIC.LOAD NAME="C" LOAD_FUNC="f" DAMP_COEF="2"/>
+<FUNCTION.XY NAME="f"><TABLE TYPE="XY_PAIR"><![CDATA[
+| XI YI |
+-1 -100
+1 100
+]]></TABLE></FUNCTION.XY>
+<RESTRAINT.JOINT NAME="Hinge_res" JOINT="Hinge_jnt" Q1_CHAR="C"/>
+</SYSTEM.MODEL>
+</MADYMO>
+)");
+  ASSERT_TRUE(c.model) << Lines(c.diag);
+  const Model& m = *c.model;
+  ASSERT_NE(m.v0.norm(), 0.0);  // the deck gives the locked joint a velocity
+  const State s = MakeInitialState(m);
+  EXPECT_EQ(s.v.norm(), 0.0);
+  for (const bool merge : {true, false}) {
+    Data d;
+    d.aba.merge_locked = merge;
+    CalcDynamics(m, s, d);
+    const ComponentResult& r = d.loads.component[0];
+    EXPECT_NEAR(r.deflection, 0.3, 1e-12);
+    EXPECT_EQ(r.rate, 0.0);
+    EXPECT_EQ(r.load.damping, 0.0);
+    EXPECT_NEAR(r.load.elastic, 30.0, 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace manikin::sim

@@ -20,7 +20,8 @@ struct Kinematics {
   std::vector<SpatialTransform> X_link_world;   // reference space -> link frame
   std::vector<Vector6d> v_link;                 // spatial velocity, link coordinates
   // The joint transforms of links without active freedom (locked, fixed) are kept from
-  // evaluation to evaluation while their coordinates stay as in q_kept.
+  // evaluation to evaluation while their coordinates stay as in q_kept (a Kinematics, like
+  // an AbaWorkspace, serves one model).
   std::vector<char> kept;  // (nlink) X_link_parent is X_J(q_kept) X_tree
   Eigen::VectorXd q_kept;  // (nq)
 };
