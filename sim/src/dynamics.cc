@@ -6,7 +6,6 @@
 
 #include "manikin/sim/dynamics.h"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 
 #include "tree_kernels.h"
@@ -208,7 +207,7 @@ void BuildComposites(const Model& m, const State& s, const Kinematics& kin, AbaW
 void PrepareAba(const Model& m, const State& s, const Kinematics& kin, AbaWorkspace& ws) {
   const int n = m.nlink();
   ws.IA.resize(n), ws.pA.resize(n), ws.c.resize(n), ws.a.resize(n);
-  ws.Dinv3.resize(n), ws.u3.resize(n), ws.L6.resize(n), ws.D1.resize(n), ws.u1.resize(n);
+  ws.Dinv3.resize(n), ws.u3.resize(n), ws.a6.resize(n), ws.D1.resize(n), ws.u1.resize(n);
   ws.X_up.resize(n);
   UpdateComposites(m, s, kin, ws);
 }
@@ -301,11 +300,10 @@ void AbaInertiaPass(const Model& m, const Kinematics& kin, const Eigen::VectorXd
     if (IsBall(m, i, k)) {
       AbaBallInertia(m, X, p, tau, i, ws);
     } else if (IsFree(m, i, k)) {
-      // With S = 1, I^a = 0 and p^a = tau: the parent (if any) only sees the joint's load.
-      // I^A is symmetric positive definite: factored once by a fixed-size Cholesky, solved
-      // with one vector in pass 3. (The factor is kept as a plain matrix: a vector of
-      // Eigen::LLT objects copies their uninitialised status when it grows.)
-      ws.L6[i] = Eigen::LLT<Matrix6d>(ws.IA[i]).matrixL();
+      // With S = 1, I^a = 0 and p^a = tau: the parent (if any) only sees the joint's load,
+      // and the link's acceleration is a = (I^A)^-1 (tau - p^A) whatever the parent's
+      // (qdd = a - X a_parent - c in pass 3). I^A is symmetric positive definite.
+      ws.a6[i] = SolveSpd6(ws.IA[i], Vector6d(tau.segment<6>(m.link_v[i]) - ws.pA[i]));
       if (p != kWorld) ws.pA[p] += X.InverseForce(tau.segment<6>(m.link_v[i]));
     } else if (k == 1) {
       AbaAxisInertia(m, X, p, tau, i, ws);
@@ -322,8 +320,8 @@ void AbaInertiaPass(const Model& m, const Kinematics& kin, const Eigen::VectorXd
 }
 
 // Pass 3: joint and link accelerations from the roots outward; a member moves with its root.
-void AbaAccelerationPass(const Model& m, const State& s, const Kinematics& kin,
-                         const Eigen::VectorXd& tau, AbaWorkspace& ws, Eigen::VectorXd& qdd) {
+void AbaAccelerationPass(const Model& m, const State& s, const Kinematics& kin, AbaWorkspace& ws,
+                         Eigen::VectorXd& qdd) {
   qdd.setZero(m.nv);
   for (LinkIndex i = 0; i < m.nlink(); ++i) {
     if (ws.member[i]) {
@@ -343,11 +341,8 @@ void AbaAccelerationPass(const Model& m, const State& s, const Kinematics& kin,
       qdd.segment<3>(iv) = x;
       ai.head<3>() += x;
     } else if (IsFree(m, i, k)) {
-      Vector6d x = tau.segment<6>(iv) - ws.pA[i] - ws.IA[i] * ai;
-      ws.L6[i].triangularView<Eigen::Lower>().solveInPlace(x);
-      ws.L6[i].transpose().triangularView<Eigen::Upper>().solveInPlace(x);
-      qdd.segment<6>(iv) = x;
-      ai += x;
+      qdd.segment<6>(iv) = ws.a6[i] - ai;
+      ai = ws.a6[i];
     } else if (k == 1) {
       // U = I^A e_a is column a of I^A.
       const int a = PrimitiveAxis(m.link_primitive[i]);
@@ -400,7 +395,7 @@ void ForwardDynamics(const Model& m, const State& s, const Kinematics& kin,
   PrepareAba(m, s, kin, ws);
   AbaVelocityPass(m, s, kin, f_ext, ws);
   AbaInertiaPass(m, kin, tau, ws);
-  AbaAccelerationPass(m, s, kin, tau, ws, qdd);
+  AbaAccelerationPass(m, s, kin, ws, qdd);
   if (f_joint) AbaJointWrenches(m, kin, f_ext, ws, *f_joint);
   // Handed over by a swap once both have their size (pass 3 writes every entry of ws.a).
   if (a_link) {

@@ -109,6 +109,40 @@ inline void AddLinearInertiaToParent(const SpatialTransform& X, const Eigen::Mat
   I_A.bottomRightCorner<3, 3>() += N;
 }
 
+// x = A^-1 b for a symmetric positive definite 6x6 A (its lower triangle is read), by a
+// Cholesky factorisation A = L L^T unrolled for the size (Eigen's LLT of a fixed 6x6 runs
+// its general loop, about three times as long). A matrix that is not positive definite
+// gives non-finite entries (the square root of a negative number), which the step reports.
+inline Vector6d SolveSpd6(const Matrix6d& A, const Vector6d& b) {
+  double L[6][6];
+  double inv_diag[6];
+  for (int j = 0; j < 6; ++j) {
+    double d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+    const double ljj = std::sqrt(d);
+    inv_diag[j] = 1.0 / ljj;
+    for (int i = j + 1; i < 6; ++i) {
+      double s = A(i, j);
+      for (int k = 0; k < j; ++k) s -= L[i][k] * L[j][k];
+      L[i][j] = s * inv_diag[j];
+    }
+  }
+  // L z = b, then L^T x = z.
+  double z[6];
+  for (int i = 0; i < 6; ++i) {
+    double s = b[i];
+    for (int k = 0; k < i; ++k) s -= L[i][k] * z[k];
+    z[i] = s * inv_diag[i];
+  }
+  Vector6d x;
+  for (int i = 5; i >= 0; --i) {
+    double s = z[i];
+    for (int k = i + 1; k < 6; ++k) s -= L[k][i] * x[k];
+    x[i] = s * inv_diag[i];
+  }
+  return x;
+}
+
 // X_link_parent = X_J(q) X_tree built directly for the primitive: a revolute joint turns
 // two rows of E_tree (one sine and cosine), a prismatic one shifts r along a row of E_tree,
 // a quaternion rotates E_tree. Equal to PrimitiveTransform(p, q) * X_tree.

@@ -51,7 +51,8 @@ struct AbaWorkspace {
   // Spherical primitives (S = [1; 0]): D^-1 and u = tau - S^T p^A.
   std::vector<Eigen::Matrix3d> Dinv3;
   std::vector<Eigen::Vector3d> u3;
-  std::vector<Matrix6d> L6;  // free primitives: Cholesky factor (lower) of I^A
+  // Free primitives (S = 1): the link's acceleration (I^A)^-1 (tau - p^A), solved in pass 2.
+  std::vector<Vector6d> a6;
   // One-axis primitives (revolute, prismatic; S = e_axis): the scalars D and u.
   std::vector<double> D1, u1;
 
