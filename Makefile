@@ -18,7 +18,7 @@ export CCACHE_NOHASHDIR := 1
 BUILD ?= build/release
 ASAN  ?= build/asan
 
-.PHONY: all deps build demo test test-fast test-sanitize format-check lint bench bench-peers docs family settle clean
+.PHONY: all deps build demo test test-fast test-sanitize format-check lint bench bench-peers bench-count docs family settle clean
 
 all: build
 
@@ -71,6 +71,12 @@ bench: build
 PEERS ?= ../shared/bench/peers/ped50el
 bench-peers: build
 	@tools/bench-peers.sh $(BUILD) $(PEERS) 3
+
+# The instructions of a 20 ms pedestrian run, whole and per phase of the step, counted by
+# callgrind in a build without -march=native (build/count): a load-independent figure for
+# comparing two versions (installs valgrind if missing).
+bench-count: deps
+	@tools/count-instructions.sh build/count 0.02 models/e_ped50el.xml
 
 docs: build
 	@$(BUILD)/tools/manikin-deckref docs/deck-reference.md

@@ -3,6 +3,7 @@
 # missing. Idempotent: a second run installs nothing. Uses sudo when not run as root.
 #   install-deps.sh           what the build, the tests and the demo need
 #   install-deps.sh --peers   also the peer of make bench-peers (MuJoCo 2.2.2) and GNU time
+#   install-deps.sh --count   also valgrind, for make bench-count (instruction counts)
 set -euo pipefail
 
 packages=(
@@ -14,6 +15,9 @@ packages=(
 )
 if [ "${1:-}" = "--peers" ]; then
   packages+=(libmujoco-dev libmujoco-samples time)
+fi
+if [ "${1:-}" = "--count" ]; then
+  packages+=(valgrind)
 fi
 
 missing=()

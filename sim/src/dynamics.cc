@@ -153,8 +153,9 @@ inline const SpatialTransform& PassTransform(const Model& m, const Kinematics& k
 // another state with the same workspace).
 bool CompositesCurrent(const State& s, const AbaWorkspace& ws) {
   if (!ws.composite_built || ws.composite_merged != ws.merge_locked) return false;
+  if (ws.composite_locked != s.locked) return false;
   if (!ws.merge_locked) return true;
-  if (ws.composite_locked != s.locked || ws.composite_q.size() != s.q.size()) return false;
+  if (ws.composite_q.size() != s.q.size()) return false;
   for (const auto& [first, end] : ws.composite_q_ranges) {
     if (!std::equal(s.q.data() + first, s.q.data() + end, ws.composite_q.data() + first))
       return false;
@@ -380,12 +381,14 @@ void AbaJointWrenches(const Model& m, const Kinematics& kin, const std::vector<V
 }  // namespace
 
 void UpdateComposites(const Model& m, const State& s, const Kinematics& kin, AbaWorkspace& ws) {
+  // Called twice an evaluation (before the loads and in ForwardDynamics): the check first.
+  if (static_cast<int>(ws.nv.size()) == m.nlink() && CompositesCurrent(s, ws)) return;
   const int n = m.nlink();
   ws.nv.resize(n), ws.member.resize(n), ws.composite_root.resize(n), ws.X_member.resize(n);
   ws.I_composite.resize(n), ws.composite_massive.resize(n);
-  // The active degrees of freedom of each link (locks are fixed during an evaluation).
+  // The active degrees of freedom of each link, which depend on the locks alone.
   for (LinkIndex i = 0; i < n; ++i) ws.nv[i] = ActiveNv(m, s, i);
-  if (!CompositesCurrent(s, ws)) BuildComposites(m, s, kin, ws);
+  BuildComposites(m, s, kin, ws);
 }
 
 void ForwardDynamics(const Model& m, const State& s, const Kinematics& kin,
