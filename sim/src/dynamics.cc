@@ -357,14 +357,16 @@ void AbaAccelerationPass(const Model& m, const State& s, const Kinematics& kin, 
 
 // The wrench each link's primitive transmits into it, f = I^A a + p^A for a root (its
 // composite and what hangs below); for a member, its own rigid-body equation plus what it
-// transmits on to its children (Newton-Euler within the composite, leaves first).
+// transmits on to its children (Newton-Euler within the composite, leaves first). Unless
+// `every`, only the members and the roots below a member.
 void AbaJointWrenches(const Model& m, const Kinematics& kin, const std::vector<Vector6d>& f_ext,
-                      const AbaWorkspace& ws, std::vector<Vector6d>& f) {
+                      const AbaWorkspace& ws, bool every, std::vector<Vector6d>& f) {
   const int n = m.nlink();
   f.resize(n);
   for (LinkIndex i = 0; i < n; ++i) {
     if (!ws.member[i]) {
-      f[i] = ws.IA[i] * ws.a[i] + ws.pA[i];
+      const LinkIndex p = m.link_parent[i];
+      if (every || (p != kWorld && ws.member[p])) f[i] = ws.IA[i] * ws.a[i] + ws.pA[i];
       continue;
     }
     f[i] = m.link_inertia[i] * ws.a[i];
@@ -394,12 +396,12 @@ void UpdateComposites(const Model& m, const State& s, const Kinematics& kin, Aba
 void ForwardDynamics(const Model& m, const State& s, const Kinematics& kin,
                      const Eigen::VectorXd& tau, const std::vector<Vector6d>& f_ext,
                      AbaWorkspace& ws, Eigen::VectorXd& qdd, std::vector<Vector6d>* a_link,
-                     std::vector<Vector6d>* f_joint) {
+                     std::vector<Vector6d>* f_joint, bool every_wrench) {
   PrepareAba(m, s, kin, ws);
   AbaVelocityPass(m, s, kin, f_ext, ws);
   AbaInertiaPass(m, kin, tau, ws);
   AbaAccelerationPass(m, s, kin, ws, qdd);
-  if (f_joint) AbaJointWrenches(m, kin, f_ext, ws, *f_joint);
+  if (f_joint) AbaJointWrenches(m, kin, f_ext, ws, every_wrench, *f_joint);
   // Handed over by a swap once both have their size (pass 3 writes every entry of ws.a).
   if (a_link) {
     if (a_link->size() == ws.a.size()) {

@@ -78,15 +78,24 @@ void CalcDynamics(const Model& m, const State& s, Data& d) {
   CalcFieldForces(m, d.kin, s.time, d.f_field);
   d.f_total.resize(m.nlink());
   for (LinkIndex i = 0; i < m.nlink(); ++i) d.f_total[i] = d.f_field[i] + L.f_ext[i];
-  ForwardDynamics(m, s, d.kin, L.tau, d.f_total, d.aba, d.qdd, &d.a_link, &d.f_joint);
+  // The joint wrenches of roots are formed when a sensor or an output asks (JointWrench).
+  ForwardDynamics(m, s, d.kin, L.tau, d.f_total, d.aba, d.qdd, &d.a_link, &d.f_joint,
+                  /*every_wrench=*/false);
   CalcSensors(m, s, d);
+}
+
+Vector6d JointWrench(const Model& m, const Data& d, LinkIndex i) {
+  const AbaWorkspace& ws = d.aba;
+  const LinkIndex p = m.link_parent[i];
+  if (ws.member[i] || (p != kWorld && ws.member[p])) return d.f_joint[i];
+  return ws.IA[i] * d.a_link[i] + ws.pA[i];
 }
 
 Vector6d CalcJointConstraintLoad(const Model& m, const State& s, const Data& d, JointIndex j,
                                  bool child_side) {
   const LinkIndex first = m.joint_first_link[j];
   const LinkIndex last = first + m.joint_nlinks[j] - 1;
-  Vector6d f = d.f_joint[last];
+  Vector6d f = JointWrench(m, d, last);
   if (!s.locked[j]) {
     // Remove what the free directions of the joint's primitives carry (the applied
     // generalised forces), each carried to the last link's frame.
@@ -94,7 +103,7 @@ Vector6d CalcJointConstraintLoad(const Model& m, const State& s, const Data& d, 
       const int nv = PrimitiveNv(m.link_primitive[k]);
       if (nv == 0) continue;
       const MotionSubspace S = PrimitiveSubspace(m.link_primitive[k]);
-      Vector6d free = S * (S.transpose() * d.f_joint[k]);
+      Vector6d free = S * (S.transpose() * JointWrench(m, d, k));
       for (LinkIndex l = k + 1; l <= last; ++l) free = d.kin.X_link_parent[l].Force(free);
       f -= free;
     }
@@ -483,7 +492,7 @@ void CalcBalanceLoads(const Model& m, const State& s, Data& d, bool varying) {
     if (s.locked[m.link_joint[p.link]]) continue;
     const int iv = m.link_v[p.link];
     w.Q_presc.emplace_back(
-        iv, PrimitiveSubspace(m.link_primitive[p.link]).col(0).dot(d.f_joint[p.link]) -
+        iv, PrimitiveSubspace(m.link_primitive[p.link]).col(0).dot(JointWrench(m, d, p.link)) -
                 d.loads.tau[iv]);
   }
 }

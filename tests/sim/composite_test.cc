@@ -240,6 +240,32 @@ TEST(CompositeTest, FrozenRestraintsFollowTheirRampAndTheRelease) {
   EXPECT_GT(std::abs(d.loads.component[3].load.total), 0.1);
 }
 
+// The step forms the joint wrenches of composite roots on demand (JointWrench) and fills
+// Data::f_joint only for members and the links right below them: every link's wrench is
+// the one ForwardDynamics gives with every wrench filled, bit for bit, in the impact (13
+// locked joints) and in the settling run (all but one).
+TEST(CompositeTest, JointWrenchesOnDemandEqualEveryWrench) {
+  for (const char* deck : {"e_ped50el.xml", "e_ped50el_settle.xml"}) {
+    const std::optional<Model> m = Example(deck);
+    ASSERT_TRUE(m);
+    State s = MakeInitialState(*m);
+    Data d;
+    for (int k = 0; k < 300; ++k) ASSERT_EQ(Step(*m, s, d), "");
+    CalcDynamics(*m, s, d);
+    AbaWorkspace ws = d.aba;
+    Eigen::VectorXd qdd;
+    std::vector<Vector6d> every;
+    ForwardDynamics(*m, s, d.kin, d.loads.tau, d.f_total, ws, qdd, nullptr, &every, true);
+    ASSERT_EQ(static_cast<int>(every.size()), m->nlink());
+    int members = 0;
+    for (LinkIndex i = 0; i < m->nlink(); ++i) {
+      members += d.aba.member[i];
+      EXPECT_EQ(JointWrench(*m, d, i), every[i]) << deck << " link " << i;
+    }
+    EXPECT_GT(members, 10) << deck;
+  }
+}
+
 // A locked joint given an initial velocity starts at rest: the state has zero velocities
 // there, and its damped RESTRAINT.JOINT reads a zero rate (no damping load) both merged
 // and link by link.

@@ -98,12 +98,15 @@ inline bool SameComposite(const AbaWorkspace& ws, LinkIndex a, LinkIndex b) {
 // forces, through the workspace `ws`. Optionally the spatial acceleration of every link
 // (link coordinates) and the wrench each link's primitive transmits from its parent into
 // the link, f = I^A a + p^A (Featherstone section 7.3; link coordinates, about the link
-// origin). Allocates nothing once `ws`, `qdd` and the outputs have their sizes.
+// origin). Allocates nothing once `ws`, `qdd` and the outputs have their sizes. Without
+// `every_wrench`, f_joint is filled only for the members of composites and the roots
+// right below a member (what the Newton-Euler sums within composites need); the others
+// are left as they were, and JointWrench (step.h) gives any link's from the workspace.
 void ForwardDynamics(const Model& model, const State& state, const Kinematics& kin,
                      const Eigen::VectorXd& tau, const std::vector<Vector6d>& f_ext,
                      AbaWorkspace& ws, Eigen::VectorXd& qdd,
                      std::vector<Vector6d>* a_link = nullptr,
-                     std::vector<Vector6d>* f_joint = nullptr);
+                     std::vector<Vector6d>* f_joint = nullptr, bool every_wrench = true);
 // The same with a workspace of its own (for tests and one-off evaluations).
 Eigen::VectorXd ForwardDynamics(const Model& model, const State& state, const Kinematics& kin,
                                 const Eigen::VectorXd& tau, const std::vector<Vector6d>& f_ext,

@@ -57,9 +57,11 @@ struct Data {
   std::vector<Vector6d> f_total;  // (nlink) f_field + loads.f_ext
   Eigen::VectorXd qdd;            // (nv)
   std::vector<Vector6d> a_link;   // (nlink) spatial accelerations, link coordinates
-  std::vector<Vector6d> f_joint;  // (nlink) wrench transmitted into each link
-  std::vector<double> sensor;     // (nsensor) sensor values at state.time
-  AbaWorkspace aba;               // articulated-body algorithm
+  // (nlink) wrench transmitted into each link, for the members of composites and the links
+  // right below them (the step forms the others on demand: JointWrench)
+  std::vector<Vector6d> f_joint;
+  std::vector<double> sensor;  // (nsensor) sensor values at state.time
+  AbaWorkspace aba;            // articulated-body algorithm
   IntegratorWorkspace integrator;
   // RK4: the evaluation of stages 2 to 4, kept from step to step (its contact cache stays
   // warm), so that `loads`, `kin` and the rest above still describe the step's start.
@@ -69,6 +71,11 @@ struct Data {
 // Everything at `state` without changing it: kinematics, loads, accelerations, the
 // transmitted joint wrenches and the sensor values.
 void CalcDynamics(const Model& model, const State& state, Data& data);
+
+// The wrench transmitted from its parent into `link` (link coordinates, about its origin)
+// at the evaluation of `data`: I^A a + p^A from the workspace for a root of the composites,
+// Data::f_joint for a member and the links right below one.
+Vector6d JointWrench(const Model& model, const Data& data, LinkIndex link);
 
 // Constraint wrench of joint j (what the joint holds beyond its free directions):
 // [torque; force] [N*m; N] acting on the child, about the origin of joint frame 2 in its
