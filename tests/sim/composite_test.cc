@@ -198,18 +198,30 @@ TEST(CompositeTest, SettlingMergedEqualsLinkByLink) {
   EXPECT_LT(rk.restraints, 1e-6);
 }
 
-// A restraint within a composite with a RAMP, and one across a joint that a switch
-// releases: reused only while its ramp factor and the composites stay as they were, so
-// that the loads follow the ramp and the release as without merging.
-TEST(CompositeTest, FrozenRestraintsFollowTheirRampAndTheRelease) {
-  const auto c = testing::CompileText(R"(<MADYMO>
-<CONTROL_ANALYSIS.TIME TIME_END="0.05" TIME_STEP="1e-4"/>
+// The start of the two-body decks below, to be continued inside the SYSTEM.MODEL: a free
+// root body A and a body B on a locked JOINT.<kind> `joint` 0.2 m below it, over `end` s at
+// a step of 1e-4 s.
+std::string TwoBodyDeck(const std::string& end, const std::string& kind, const std::string& joint) {
+  return R"(<MADYMO>
+<CONTROL_ANALYSIS.TIME TIME_END=")" +
+         end + R"(" TIME_STEP="1e-4"/>
 <SYSTEM.MODEL NAME="S">
 <BODY.RIGID NAME="A" MASS="2" CENTRE_OF_GRAVITY="0 0 -0.1" INERTIA="0.02 0.02 0.01 0 0 0"/>
 <BODY.RIGID NAME="B" MASS="1" CENTRE_OF_GRAVITY="0.1 0 0" INERTIA="0.01 0.01 0.005 0 0 0"/>
 <JOINT.FREE NAME="Root_jnt"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="A"/></JOINT.FREE>
-<JOINT.SPHE NAME="Fract_jnt"><CRDSYS_OBJECT_1.MB BODY="A" POS="0 0 -0.2"/><CRDSYS_OBJECT_2.MB BODY="B"/></JOINT.SPHE>
-<INITIAL.JOINT_STATUS JOINT="Fract_jnt" STATUS="LOCK"/>
+<JOINT.)" +
+         kind + R"( NAME=")" + joint +
+         R"("><CRDSYS_OBJECT_1.MB BODY="A" POS="0 0 -0.2"/><CRDSYS_OBJECT_2.MB BODY="B"/></JOINT.)" +
+         kind + R"(>
+<INITIAL.JOINT_STATUS JOINT=")" +
+         joint + R"(" STATUS="LOCK"/>)";
+}
+
+// A restraint within a composite with a RAMP, and one across a joint that a switch
+// releases: reused only while its ramp factor and the composites stay as they were, so
+// that the loads follow the ramp and the release as without merging.
+TEST(CompositeTest, FrozenRestraintsFollowTheirRampAndTheRelease) {
+  const auto c = testing::CompileText(TwoBodyDeck("0.05", "SPHE", "Fract_jnt") + R"(
 <INITIAL.JOINT_POS JOINT="Fract_jnt" R1="0.2" R2="-0.1"/>
 <INITIAL.JOINT_VEL JOINT="Root_jnt" V1="0.5" V4="1" V5="2"/>
 <CHARACTERISTIC.LOAD NAME="C" LOAD_FUNC="f" DAMP_COEF="0.5"/>
@@ -270,14 +282,7 @@ TEST(CompositeTest, JointWrenchesOnDemandEqualEveryWrench) {
 // there, and its damped RESTRAINT.JOINT reads a zero rate (no damping load) both merged
 // and link by link.
 TEST(CompositeTest, ALockedJointWithAnInitialVelocityStartsAtRest) {
-  const auto c = testing::CompileText(R"(<MADYMO>
-<CONTROL_ANALYSIS.TIME TIME_END="0.01" TIME_STEP="1e-4"/>
-<SYSTEM.MODEL NAME="S">
-<BODY.RIGID NAME="A" MASS="2" CENTRE_OF_GRAVITY="0 0 -0.1" INERTIA="0.02 0.02 0.01 0 0 0"/>
-<BODY.RIGID NAME="B" MASS="1" CENTRE_OF_GRAVITY="0.1 0 0" INERTIA="0.01 0.01 0.005 0 0 0"/>
-<JOINT.FREE NAME="Root_jnt"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="A"/></JOINT.FREE>
-<JOINT.REVO NAME="Hinge_jnt"><CRDSYS_OBJECT_1.MB BODY="A" POS="0 0 -0.2"/><CRDSYS_OBJECT_2.MB BODY="B"/></JOINT.REVO>
-<INITIAL.JOINT_STATUS JOINT="Hinge_jnt" STATUS="LOCK"/>
+  const auto c = testing::CompileText(TwoBodyDeck("0.01", "REVO", "Hinge_jnt") + R"(
 <INITIAL.JOINT_POS JOINT="Hinge_jnt" R1="0.3"/>
 <INITIAL.JOINT_VEL JOINT="Hinge_jnt" V4="5"/>
 <CHARACTERISTIC.LOAD NAME="C" LOAD_FUNC="f" DAMP_COEF="2"/>
