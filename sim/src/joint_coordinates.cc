@@ -113,7 +113,8 @@ bool CardanAnglesAndLoadMap(const Eigen::Matrix3d& R, double min_det, Eigen::Vec
   phi = Eigen::Vector3d(a[0], a[1], a[2]);
   // R = Rx(phi1) Ry(phi2) Rz(phi3): R02 = s2, R12 = -s1 c2, R22 = c1 c2, so away from the
   // singularity the sines and cosines come from R without evaluating them.
-  const double c2 = std::hypot(R(1, 2), R(2, 2));
+  // The entries of a rotation are within [-1, 1]: no overflow for std::hypot to guard.
+  const double c2 = std::sqrt(R(1, 2) * R(1, 2) + R(2, 2) * R(2, 2));
   if (c2 < 1e-6) return CardanLoadMap(phi, min_det, E_inv_T);
   return CardanLoadMapOf(R(2, 2) / c2, -R(1, 2) / c2, c2, std::clamp(R(0, 2), -1.0, 1.0), min_det,
                          E_inv_T);

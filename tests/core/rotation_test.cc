@@ -53,6 +53,27 @@ TEST(RotationTest, QuaternionFromRotationVector) {
             1e-15);
 }
 
+// The small-angle series (below 0.05 rad) against the closed form in long double, from
+// 1e-14 rad to past the switch, in random directions: equal to round-off and of unit norm.
+TEST(RotationTest, QuaternionFromSmallRotationVectorMatchesClosedForm) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n;
+  double worst = 0.0;
+  for (double angle = 1e-14; angle < 0.2; angle *= 1.07) {
+    const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    const Eigen::Vector3d phi = angle * axis;
+    const Eigen::Quaterniond q = QuaternionFromRotationVector(phi);
+    const long double a = static_cast<long double>(phi.norm()), h = a / 2;
+    const long double k = std::sin(h) / a;
+    const long double want[4] = {std::cos(h), k * phi.x(), k * phi.y(), k * phi.z()};
+    const double got[4] = {q.w(), q.x(), q.y(), q.z()};
+    for (int i = 0; i < 4; ++i)
+      worst = std::max(worst, static_cast<double>(std::abs(got[i] - want[i])));
+    EXPECT_NEAR(q.norm(), 1.0, 4e-16) << angle;
+  }
+  EXPECT_LT(worst, 4e-16);
+}
+
 TEST(SpatialTest, TransformsAgreeWithTheirMatricesAndInverses) {
   std::mt19937 rng(2);
   std::normal_distribution<double> n;

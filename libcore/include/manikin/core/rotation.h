@@ -59,13 +59,18 @@ inline Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
 
 // Unit quaternion of a rotation vector (axis * angle) [rad], exact for any angle.
 inline Eigen::Quaterniond QuaternionFromRotationVector(const Eigen::Vector3d& phi) {
-  const double angle = phi.norm();
-  if (angle < 1e-12) {
-    // Second-order series keeps the map smooth at zero.
-    return Eigen::Quaterniond(1.0 - angle * angle / 8.0, 0.5 * phi.x(), 0.5 * phi.y(),
-                              0.5 * phi.z())
-        .normalized();
+  const double angle2 = phi.squaredNorm();
+  // Below 0.05 rad (every step of a run turns a body by far less) cos(x) and sin(x) / x at
+  // x = angle / 2 from their Taylor series through x^8: the first term left out, x^10 / 10!,
+  // is below 3e-23 there, so the quaternion is the same to round-off, without sin and cos.
+  if (angle2 < 0.05 * 0.05) {
+    const double x2 = 0.25 * angle2;
+    const double c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
+    const double s_x = 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0)));
+    const double k = 0.5 * s_x;  // sin(x) / angle = (sin(x) / x) / 2
+    return Eigen::Quaterniond(c, k * phi.x(), k * phi.y(), k * phi.z());
   }
+  const double angle = std::sqrt(angle2);
   return Eigen::Quaterniond(Eigen::AngleAxisd(angle, phi / angle));
 }
 
