@@ -39,6 +39,11 @@ add_test(NAME tool.manikin_check
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/manikin_check_test.sh
           $<TARGET_FILE:manikin-check> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tool.manikin_check PROPERTIES LABELS "tools;sanitize")
+# What manikin-check accepts, manikin-sim runs: both tools on every corpus and model deck.
+add_test(NAME tool.check_sim_agree
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_sim_agree_test.sh
+          $<TARGET_FILE:manikin-check> $<TARGET_FILE:manikin-sim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tool.check_sim_agree PROPERTIES LABELS "tools;sanitize")
 add_test(NAME tool.manikin_sim
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/manikin_sim_test.sh
           $<TARGET_FILE:manikin-sim> ${PROJECT_SOURCE_DIR})

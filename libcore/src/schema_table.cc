@@ -425,7 +425,9 @@ std::vector<ElementSpec> BuildSchema() {
   for (const JointTypeInfo& j : JointTypes()) s.push_back(Joint(j.element, j.meaning));
   s.push_back({.name = "INITIAL.JOINT_POS",
                .meaning = "Initial joint position: translations D1..D3 and successive rotations "
-                          "R1..R3 in the joint's order, or ORIENT; or generalised coordinates Q1..Q7",
+                          "R1..R3 in the joint's order, or ORIENT (generalised coordinates Q1..Q7 "
+                          "are part of the language, refused by the compile step: "
+                          "docs/vendor-decks.md)",
                .attributes = {Ref("JOINT", kRefJoint, "Joint").Required(),
                               Real("D1", "m", "Translation 1"), Real("D2", "m", "Translation 2"),
                               Real("D3", "m", "Translation 3"), Real("R1", "rad", "Rotation 1"),

@@ -1,5 +1,7 @@
 // Surfaces, surface groups and contacts with their characteristics.
 
+#include <filesystem>
+
 #include "compile_context.h"
 
 namespace manikin::sim::compile_detail {
@@ -114,15 +116,51 @@ int Compiler::PooledCharacteristic(std::vector<int>& pooled, LoadCharacteristic 
   return pooled.back();
 }
 
-std::optional<LoadCharacteristic> Compiler::SurfaceCharacteristic(ElementIndex user, int surface) {
+std::optional<LoadCharacteristic> Compiler::SurfaceCharacteristic(ElementIndex user, int surface,
+                                                                  bool& missing) {
   const ElementIndex se = surface_element_[surface];
   const ElementIndex c = Ref(ix_, se, "CHAR", kRefCharContact | kRefCharLoad);
-  if (c == kNoElement) {
-    diag_.Error(ix_.Loc(user), ix_.Describe(user) + ": " + ix_.Describe(se) +
-                                   " has no CHAR, which its CONTACT_TYPE needs");
-    return std::nullopt;
-  }
+  missing = c == kNoElement;
+  if (missing) return std::nullopt;
   return Characteristic(user, c);
+}
+
+void Compiler::ReportSurfacesWithoutChar(ElementIndex e, std::string_view side,
+                                         const std::string& type, const std::vector<int>& missing) {
+  if (missing.empty()) return;
+  const Attribute* a = ix_.at(e).node->FindAttribute(side);
+  const std::string list = a ? ix_.SubstituteText(e, a->value, nullptr) : std::string();
+  std::string names, where;
+  for (int sf : missing) {
+    const ElementIndex se = surface_element_[sf];
+    const SourceLoc loc = ix_.Loc(se);
+    names += (names.empty() ? "" : " ") + model_.surfaces[sf].name;
+    where += (where.empty() ? "" : ", ") + ix_.Describe(se) + " (" +
+             std::filesystem::path(loc.file).filename().string() + ":" + std::to_string(loc.line) +
+             ")";
+  }
+  // The group to take them out of, when the side names one GROUP_MB.
+  std::string group;
+  if (const std::vector<std::string_view> items = SplitWhitespace(list); items.size() == 1) {
+    const ElementIndex g = ix_.Resolve(e, items[0], kRefGroupMb).element;
+    if (g != kNoElement && ix_.at(g).node->name == "GROUP_MB") group = ix_.Describe(g);
+  }
+  const bool one = missing.size() == 1;
+  std::string fix = "give " + std::string(one ? "it" : "each") + " a CHAR";
+  if (!group.empty()) {
+    fix += ", or leave " + std::string(one ? "it" : "them") + " out of the contact with " +
+           "SURFACE_LIST_EXCL=\"" + names + "\" in " + group;
+  }
+  fix += ", or choose another CONTACT_TYPE";
+  const std::string takes = type == "MASTER"  ? "takes each pair's characteristic from its master "
+                                                "surface"
+                            : type == "SLAVE" ? "takes each pair's characteristic from its slave "
+                                                "surface"
+                                              : "combines the characteristics of both surfaces";
+  diag_.Error(ix_.Loc(e), ix_.Describe(e) + ": CONTACT_TYPE=\"" + type + "\" " + takes + ", and " +
+                              std::to_string(missing.size()) + " surface" + (one ? "" : "s") +
+                              " of " + std::string(side) + "=\"" + list + "\" ha" +
+                              (one ? "s" : "ve") + " no CHAR: " + where + "; " + fix);
 }
 
 std::optional<LoadCharacteristic> Compiler::Series(ElementIndex user, const LoadCharacteristic& a,
@@ -200,9 +238,16 @@ void Compiler::Contacts() {
     const std::vector<int> slaves = SurfaceList(e, "SLAVE_SURFACE");
     ct.first_pair = static_cast<int>(model_.contact_pairs.size());
     std::map<int, std::optional<LoadCharacteristic>> char_of;  // surface -> its characteristic
-    auto surface_char = [&](int sf) -> const std::optional<LoadCharacteristic>& {
+    // The surfaces of each side whose CHAR the CONTACT_TYPE needs and that have none.
+    std::vector<int> master_missing, slave_missing;
+    auto surface_char =
+        [&](int sf, std::vector<int>& missing_of_side) -> const std::optional<LoadCharacteristic>& {
       auto it = char_of.find(sf);
-      if (it == char_of.end()) it = char_of.emplace(sf, SurfaceCharacteristic(e, sf)).first;
+      if (it == char_of.end()) {
+        bool missing = false;
+        it = char_of.emplace(sf, SurfaceCharacteristic(e, sf, missing)).first;
+        if (missing) missing_of_side.push_back(sf);
+      }
       return it->second;
     };
     std::optional<LoadCharacteristic> user;
@@ -233,14 +278,17 @@ void Compiler::Contacts() {
         p.surface_a = me ? m : sl;
         p.surface_b = me ? sl : m;
         std::optional<LoadCharacteristic> ch;
-        if (type == "MASTER")
-          ch = surface_char(m);
-        else if (type == "SLAVE")
-          ch = surface_char(sl);
-        else if (type == "USER_MID_POINT")
+        if (type == "MASTER") {
+          ch = surface_char(m, master_missing);
+        } else if (type == "SLAVE") {
+          ch = surface_char(sl, slave_missing);
+        } else if (type == "USER_MID_POINT") {
           ch = user;
-        else if (surface_char(m) && surface_char(sl))
-          ch = Series(e, *surface_char(m), *surface_char(sl));
+        } else {
+          const std::optional<LoadCharacteristic>& cm = surface_char(m, master_missing);
+          const std::optional<LoadCharacteristic>& cs = surface_char(sl, slave_missing);
+          if (cm && cs) ch = Series(e, *cm, *cs);
+        }
         if (!ch) continue;
         // Pooled in the model; pairs of one contact with the same table share it.
         p.characteristic = PooledCharacteristic(pooled, std::move(*ch));
@@ -248,6 +296,10 @@ void Compiler::Contacts() {
         model_.contact_pairs.push_back(std::move(p));
       }
     }
+    std::sort(master_missing.begin(), master_missing.end());
+    std::sort(slave_missing.begin(), slave_missing.end());
+    ReportSurfacesWithoutChar(e, "MASTER_SURFACE", type, master_missing);
+    ReportSurfacesWithoutChar(e, "SLAVE_SURFACE", type, slave_missing);
     if (skipped) {
       diag_.Warning(ix_.Loc(e),
                     ix_.Describe(e) + ": " + std::to_string(skipped) +

@@ -221,7 +221,12 @@ class Compiler {
   std::vector<int> SurfaceList(ElementIndex e, std::string_view attr, int depth = 0);
 
   // The characteristic CHAR of a surface, compiled once.
-  std::optional<LoadCharacteristic> SurfaceCharacteristic(ElementIndex user, int surface);
+  // The characteristic of a surface's CHAR; `missing` when it has none (no diagnostic:
+  // ReportSurfacesWithoutChar reports them by contact and side).
+  std::optional<LoadCharacteristic> SurfaceCharacteristic(ElementIndex user, int surface,
+                                                          bool& missing);
+  void ReportSurfacesWithoutChar(ElementIndex e, std::string_view side, const std::string& type,
+                                 const std::vector<int>& missing);
   // The index in Model::characteristics of `ch`: an equal one among `pooled` (the ones this
   // contact added), or `ch` appended (and added to `pooled`).
   int PooledCharacteristic(std::vector<int>& pooled, LoadCharacteristic ch);

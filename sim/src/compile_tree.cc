@@ -1,5 +1,6 @@
 // The tree: bodies and joints, the control element, initial joint positions and velocities.
 
+#include <algorithm>
 #include <cstdio>
 
 #include "compile_context.h"
@@ -231,14 +232,34 @@ void Compiler::SystemVelocities() {
 
 void Compiler::JointPosition(ElementIndex e, JointIndex j) {
   const Node& n = *ix_.at(e).node;
+  // Generalised coordinates: their meaning and normalisation are not published (the vendor
+  // decks write Q1="1.4142135624" for the reference position of a spherical joint), so
+  // they are refused with what the deck can write instead (docs/vendor-decks.md).
+  std::string given;
+  const Attribute* first = nullptr;
   for (const char* q : {"Q1", "Q2", "Q3", "Q4", "Q5", "Q6", "Q7"}) {
-    if (n.Has(q)) {
-      diag_.Error(ix_.Loc(e, *n.FindAttribute(q)),
-                  std::string(q) +
-                      ": generalised coordinates are not read by the solver; give the "
-                      "position as D1..D3 and R1..R3 (or ORIENT)");
-      return;
+    if (const Attribute* a = n.FindAttribute(q)) {
+      given += (given.empty() ? "" : " ") + std::string(q);
+      if (!first) first = a;
     }
+  }
+  if (first) {
+    const JointTypeInfo& info = GetJointType(model_.joint_type[j]);
+    std::string instead;
+    for (std::string_view d : info.dofs) instead += (instead.empty() ? "" : " ") + std::string(d);
+    const bool rotation =
+        std::any_of(info.primitives.begin(), info.primitives.end(), [](const JointPrimitive& p) {
+          return p.primitive == Primitive::kSpherical || p.primitive == Primitive::kFree;
+        });
+    diag_.Error(ix_.Loc(e, *first),
+                "INITIAL.JOINT_POS of " + std::string(info.element) + " '" + model_.joint_name[j] +
+                    "': " + given +
+                    ": generalised coordinates are not read (their meaning and normalisation "
+                    "are not published); give the position as " +
+                    instead + (rotation ? " (the rotations also as ORIENT)" : "") +
+                    ", or delete them where they hold the reference position "
+                    "(docs/vendor-decks.md)");
+    return;
   }
   // The joint's degrees of freedom in the table's order, 0 where not given.
   const JointTypeInfo& info = GetJointType(model_.joint_type[j]);

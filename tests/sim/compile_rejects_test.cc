@@ -1,5 +1,7 @@
 // The compile-rejection corpus: every tests/data/compile-rejects/<name>.xml is a deck that
-// manikin-check accepts (no errors, no warnings) and the solver's compiler rejects, with
+// the checks of the deck language accept (CheckDeckFile: no errors, no warnings) and the
+// solver's compile step rejects (manikin-check runs both, so it reports these errors as
+// manikin-sim does: tests/tools/check_sim_agree_test.sh), with
 // <name>.expected the exact diagnostics CompileDeckFile gives (one per line,
 // `file:line: kind: text`, paths relative to the corpus directory). Nothing more, nothing
 // less. The corpus README lists every rejection of the compiler and its deck, or why none
@@ -30,7 +32,7 @@ TEST(CompileRejectsTest, EachDeckChecksCleanAndCompilesToExactlyItsExpectedError
     SCOPED_TRACE(deck.filename().string());
     const std::optional<std::vector<std::string>> expected = testing::ExpectedLines(deck);
     ASSERT_TRUE(expected) << "missing .expected file";
-    // What manikin-check says: nothing.
+    // What the checks of the deck language say: nothing.
     EXPECT_EQ(FormattedRelative(CheckDeckFile(deck.string(), {}), dir), std::vector<std::string>{});
     // What manikin-sim's compiler says: exactly the expected lines, at least one error.
     Diagnostics diag;

@@ -299,18 +299,38 @@ TEST(CompileTest, AttachmentToAnotherSystemsBody) {
   EXPECT_LT((p - Eigen::Vector3d(6, 0, 0.5)).norm(), 1e-12);
 }
 
+// Q1..Q7 (whose meaning and normalisation are not published): refused once per element,
+// naming every one given and what the joint's type takes instead.
 TEST(CompileTest, GeneralisedCoordinatesAreRefused) {
   const Compiled c = CompileText(std::string(kHeader) + R"(<SYSTEM.MODEL ID="1" NAME="S">
 <BODY.RIGID NAME="A" MASS="1" INERTIA="1 1 1 0 0 0"/>
 <JOINT.SPHE NAME="J"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="A"/></JOINT.SPHE>
-<INITIAL.JOINT_POS JOINT="J" Q1="1.4142135624"/>
+<INITIAL.JOINT_POS JOINT="J" Q1="1.4142135624" Q2="0.0" Q3="0.0" Q4="0.0"/>
+<BODY.RIGID NAME="B" MASS="1" INERTIA="1 1 1 0 0 0"/>
+<JOINT.FREE NAME="K"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="B"/></JOINT.FREE>
+<ORIENTATION.SUCCESSIVE_ROT NAME="K_ori" AXIS_1="X" R1="0" AXIS_2="Y" R2="0" AXIS_3="Z" R3="0"/>
+<INITIAL.JOINT_POS JOINT="K" ORIENT="K_ori"
+  Q5="0.0" Q6="0.0" Q7="0.0"/>
+<BODY.RIGID NAME="C" MASS="1" INERTIA="1 1 1 0 0 0"/>
+<JOINT.TRAN NAME="L"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="C"/></JOINT.TRAN>
+<INITIAL.JOINT_POS JOINT="L" Q1="0.0"/>
 </SYSTEM.MODEL>
 </MADYMO>
 )");
   EXPECT_FALSE(c.model);
   EXPECT_EQ(Lines(c.diag),
-            "deck.xml:6: error: Q1: generalised coordinates are not read by the solver; give "
-            "the position as D1..D3 and R1..R3 (or ORIENT)\n");
+            "deck.xml:6: error: INITIAL.JOINT_POS of JOINT.SPHE 'J': Q1 Q2 Q3 Q4: generalised "
+            "coordinates are not read (their meaning and normalisation are not published); give "
+            "the position as R1 R2 R3 (the rotations also as ORIENT), or delete them where they "
+            "hold the reference position (docs/vendor-decks.md)\n"
+            "deck.xml:11: error: INITIAL.JOINT_POS of JOINT.FREE 'K': Q5 Q6 Q7: generalised "
+            "coordinates are not read (their meaning and normalisation are not published); give "
+            "the position as D1 D2 D3 R1 R2 R3 (the rotations also as ORIENT), or delete them "
+            "where they hold the reference position (docs/vendor-decks.md)\n"
+            "deck.xml:14: error: INITIAL.JOINT_POS of JOINT.TRAN 'L': Q1: generalised "
+            "coordinates are not read (their meaning and normalisation are not published); give "
+            "the position as D1, or delete them where they hold the reference position "
+            "(docs/vendor-decks.md)\n");
 }
 
 // The compound pendulum of a deck: period 2 pi sqrt(I_pivot / (m g l)) within 0.5 %,

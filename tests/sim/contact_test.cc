@@ -213,12 +213,40 @@ TEST(ContactTest, ChoiceAttributesTakeDefines) {
 TEST(ContactTest, SurfaceWithoutCharacteristicIsAnError) {
   const auto c = CompileText(OverlapDeck(""));
   EXPECT_FALSE(c.model);
-  EXPECT_NE(
-      Lines(c.diag).find(
-          "deck.xml:18: error: CONTACT.MB_MB 'Overlap': SURFACE.ELLIPSOID 'Big_ell' has no CHAR, "
-          "which its CONTACT_TYPE needs"),
-      std::string::npos)
-      << Lines(c.diag);
+  EXPECT_EQ(Lines(c.diag),
+            "deck.xml:18: error: CONTACT.MB_MB 'Overlap': CONTACT_TYPE=\"MASTER\" takes each "
+            "pair's characteristic from its master surface, and 1 surface of "
+            "MASTER_SURFACE=\"/S/Big_ell\" has no CHAR: SURFACE.ELLIPSOID 'Big_ell' "
+            "(deck.xml:9); give it a CHAR, or choose another CONTACT_TYPE\n");
+}
+
+// A group whose surfaces lack the CHAR of a COMBINED contact (as in vendor decks where a
+// group holds surfaces of a part that never carries that contact): one error per side,
+// naming every such surface and the SURFACE_LIST_EXCL that leaves them out.
+TEST(ContactTest, GroupSurfacesWithoutCharacteristicAreNamedWithTheirExclusion) {
+  std::string deck = OverlapDeck(" CHAR=\"Soft\"");
+  const std::string extra =
+      "<SURFACE.ELLIPSOID NAME=\"Hand_ell\" SEMI_AXIS=\"0.02 0.02 0.02\"><CRDSYS_OBJECT_1.MB "
+      "BODY=\"Big\"/></SURFACE.ELLIPSOID>\n"
+      "<SURFACE.ELLIPSOID NAME=\"Foot_ell\" SEMI_AXIS=\"0.02 0.02 0.02\"><CRDSYS_OBJECT_1.MB "
+      "BODY=\"Big\"/></SURFACE.ELLIPSOID>\n"
+      "<GROUP_MB NAME=\"Big_gmb\" SURFACE_LIST=\"Big_ell Hand_ell Foot_ell\"/>\n";
+  deck.replace(deck.find("<CHARACTERISTIC.CONTACT"), 0, extra);
+  deck.replace(deck.find("MASTER_SURFACE=\"/S/Big_ell\""), 28, "MASTER_SURFACE=\"/S/Big_gmb\"");
+  deck.replace(deck.find("CONTACT_TYPE=\"MASTER\""), 21, "CONTACT_TYPE=\"COMBINED\"");
+  const auto c = CompileText(deck);
+  EXPECT_FALSE(c.model);
+  EXPECT_EQ(Lines(c.diag),
+            "deck.xml:21: error: CONTACT.MB_MB 'Overlap': CONTACT_TYPE=\"COMBINED\" combines the "
+            "characteristics of both surfaces, and 2 surfaces of MASTER_SURFACE=\"/S/Big_gmb\" "
+            "have no CHAR: SURFACE.ELLIPSOID 'Hand_ell' (deck.xml:11), SURFACE.ELLIPSOID "
+            "'Foot_ell' (deck.xml:12); give each a CHAR, or leave them out of the contact with "
+            "SURFACE_LIST_EXCL=\"Hand_ell Foot_ell\" in GROUP_MB 'Big_gmb', or choose another "
+            "CONTACT_TYPE\n"
+            "deck.xml:21: error: CONTACT.MB_MB 'Overlap': CONTACT_TYPE=\"COMBINED\" combines the "
+            "characteristics of both surfaces, and 1 surface of SLAVE_SURFACE=\"/S/Small_ell\" "
+            "has no CHAR: SURFACE.ELLIPSOID 'Small_ell' (deck.xml:10); give it a CHAR, or choose "
+            "another CONTACT_TYPE\n");
 }
 
 // OUTPUT_CONTACT: per contact, SUM="ON" over a list, and CRDSYS="BODY" in a body's axes. Two

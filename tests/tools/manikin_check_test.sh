@@ -72,8 +72,8 @@ contains "$tmp/out" "  Pendulum      2      2     2      2.000   0.0000   0.3536
 contains "$tmp/out" "joints: 2 with 2 degrees of freedom, 0 locked at the start: JOINT.REVO 2" "summary: joints"
 contains "$tmp/out" "contacts: 1 with 2 candidate surface pairs" "summary: contacts"
 expect 2 "summary with json" -- "$check" "$src/models/e_double_pendulum.xml" --summary --format json
-# A deck the checker passes and the compiler refuses (generalised coordinates): its errors, no
-# summary.
+# A deck the language checks pass and the compile step refuses (generalised coordinates):
+# manikin-check refuses it with the compiler's error, as manikin-sim does; no summary.
 cat >"$tmp/q1.xml" <<'DECK'
 <MADYMO RELEASE="R7.6">
 <CONTROL_ANALYSIS.TIME TIME_END="0.1" TIME_STEP="1e-5"/>
@@ -84,9 +84,10 @@ cat >"$tmp/q1.xml" <<'DECK'
 </SYSTEM.MODEL>
 </MADYMO>
 DECK
+expect 1 "a deck that does not compile" -- "$check" "$tmp/q1.xml"
+contains "$tmp/err" "q1.xml:6: error: INITIAL.JOINT_POS of JOINT.SPHE 'J': Q1: generalised coordinates are not read" "compile error named"
+contains "$tmp/err" "q1.xml: 1 error, 0 warnings" "compile error counted"
 expect 1 "summary of a deck that does not compile" -- "$check" "$tmp/q1.xml" --summary
-contains "$tmp/err" "q1.xml:6: error: Q1: generalised coordinates are not read by the solver" "compile error named"
-contains "$tmp/err" "q1.xml: the deck does not compile; no summary" "no summary said"
 [ -s "$tmp/out" ] && { echo "FAIL: a summary was printed for a deck that does not compile"; fails=$((fails + 1)); }
 expect 1 "summary of a bad deck" -- "$check" "$tmp/garbage.xml" --summary
 [ -s "$tmp/out" ] && { echo "FAIL: a summary was printed for a deck with errors"; fails=$((fails + 1)); }

@@ -6,7 +6,6 @@
 #include <string>
 
 #include "cli.h"
-#include "manikin/core/check.h"
 #include "manikin/sim/compile.h"
 #include "manikin/sim/summary.h"
 
@@ -17,11 +16,13 @@ constexpr const char* kUsage =
 
 Validates a Manikin/MADYMO-XML deck and every file it includes and reports every
 problem found, as 'file:line: error|warning: message' on stderr, sorted by file
-and line (or as a JSON array on stdout with --format json).
+and line (or as a JSON array on stdout with --format json). It runs the checks of
+the deck language and then manikin-sim's compile step, so that a deck it passes
+is one manikin-sim runs, and a deck manikin-sim refuses gets the same errors here.
 
   --strict         treat warnings as errors
   --format FMT     text (default) or json
-  --summary        when the deck has no errors, also compile it and print a model summary on
+  --summary        when the deck has no errors, also print a summary of the compiled model on
                    stdout: each body's mass, centre of gravity and principal moments of inertia
                    in the initial posture, each system's total mass and centre of gravity, the
                    joints and their degrees of freedom, the contacts and their pair counts
@@ -59,9 +60,13 @@ int main(int argc, char** argv) {
   if (deck.empty()) return cli::UsageError(tool, "no deck given");
 
   try {
-    const Diagnostics diag = CheckDeckFile(deck, options);
+    // The checks of the deck language and then the solver's compile step (everything of
+    // manikin-sim but the time integration), so that every deck manikin-sim refuses is
+    // refused here with the same diagnostics (docs/tools/manikin-check.md).
+    Diagnostics diag;
+    const std::optional<sim::Model> model = sim::CompileDeckFile(deck, options, diag);
     cli::PrintDiagnostics(diag.items(), format);
-    const bool failed = diag.HasErrors() || (strict && diag.warning_count() > 0);
+    const bool failed = !model || diag.HasErrors() || (strict && diag.warning_count() > 0);
     if (format == cli::Format::kText) {
       std::cerr << deck << ": " << diag.error_count() << " error"
                 << (diag.error_count() == 1 ? "" : "s") << ", " << diag.warning_count()
@@ -70,17 +75,6 @@ int main(int argc, char** argv) {
     }
     if (failed || !summary) return failed ? cli::kExitFailed : cli::kExitOk;
     // The summary is of the compiled model, as manikin-sim would run it.
-    Diagnostics compile_diag;
-    const std::optional<sim::Model> model = sim::CompileDeckFile(deck, options, compile_diag);
-    if (!model) {
-      std::vector<Diagnostic> errors;
-      for (const Diagnostic& d : compile_diag.items()) {
-        if (d.severity == Severity::kError) errors.push_back(d);
-      }
-      cli::PrintDiagnostics(errors, format);
-      std::cerr << deck << ": the deck does not compile; no summary\n";
-      return cli::kExitFailed;
-    }
     std::cout << FormatModelSummary(CalcModelSummary(*model));
     return cli::kExitOk;
   } catch (const std::exception& e) {

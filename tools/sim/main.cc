@@ -18,7 +18,7 @@
 namespace {
 
 constexpr const char* kUsage =
-    R"(usage: manikin-sim deck.xml [-o run_dir] [--end T] [--quiet] [-I dir]...
+    R"(usage: manikin-sim deck.xml [-o run_dir] [--end T] [--quiet] [--dry-run] [-I dir]...
 
 Checks, compiles and runs a Manikin/MADYMO-XML deck. Writes the deck's time
 histories (<name>.<family>.csv), the joint positions (<name>.jntpos), the
@@ -30,10 +30,12 @@ balance off) are printed on stderr when it ends.
   -o DIR        run directory (default: the deck's name in the current directory)
   --end T       end time [s], instead of the deck's TIME_END
   --quiet       no progress and no log on stdout (the log file is still written)
+  --dry-run     check and compile the deck, report its diagnostics (those manikin-check
+                reports) and stop before the run; writes nothing
   -I DIR        also look for INCLUDE files in DIR (repeatable)
   -h, --help    show this help
 
-Exit status: 0 the run completed; 1 the deck was rejected or the run stopped
+Exit status: 0 the run completed (--dry-run: the deck would run); 1 the deck was rejected or the run stopped
 (instability, interruption; all output up to then is written); 2 bad command line.
 Ctrl-C stops the run cleanly.
 )";
@@ -49,10 +51,11 @@ int main(int argc, char** argv) {
   const std::string tool = "manikin-sim";
   std::string deck, run_dir;
   std::optional<double> end_time;
-  bool quiet = false;
+  bool quiet = false, dry_run = false;
   ReadOptions options;
   cli::ArgParser args(tool, kUsage);
   args.Flag("-q,--quiet", &quiet)
+      .Flag("--dry-run", &dry_run)
       .Value("-o", "a directory", &run_dir)
       .Number("--end", "a time in seconds", &end_time)
       .Repeated("-I", "a directory", &options.include_dirs, /*joinable=*/true)
@@ -72,6 +75,11 @@ int main(int argc, char** argv) {
       std::cerr << deck << ": " << diag.error_count() << " error"
                 << (diag.error_count() == 1 ? "" : "s") << " - not run\n";
       return cli::kExitFailed;
+    }
+    if (dry_run) {
+      std::cerr << deck << ": 0 errors, " << diag.warning_count() << " warning"
+                << (diag.warning_count() == 1 ? "" : "s") << " - would run\n";
+      return cli::kExitOk;
     }
     if (model->time_end <= model->time_start && !end_time) {
       std::cerr << deck << ": TIME_END is not after TIME_START - nothing to run\n";
