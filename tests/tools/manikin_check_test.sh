@@ -92,5 +92,21 @@ expect 1 "summary of a deck that does not compile" -- "$check" "$tmp/q1.xml" --s
 expect 1 "summary of a bad deck" -- "$check" "$tmp/garbage.xml" --summary
 [ -s "$tmp/out" ] && { echo "FAIL: a summary was printed for a deck with errors"; fails=$((fails + 1)); }
 
+# The mends docs/vendor-decks.md gives work: its sed line removes the neutral generalised
+# coordinates a vendor exporter writes, and the SURFACE_LIST_EXCL an error suggests, put in
+# the group it names, leaves the surfaces without CHAR out. Both decks then pass.
+rejects="$src/tests/data/compile-rejects"
+expect 1 "vendor generalised coordinates" -- "$check" "$rejects/14_vendor_generalised_coordinates.xml"
+sed -E 's/ Q[1-7]="(0(\.0*)?|1\.4142135624)"//g' "$rejects/14_vendor_generalised_coordinates.xml" >"$tmp/q_mended.xml"
+expect 0 "neutral generalised coordinates removed by the documented sed line" -- "$check" "$tmp/q_mended.xml"
+expect 1 "group surfaces without CHAR" -- "$check" "$rejects/15_group_surfaces_without_char.xml"
+excl=$(grep -o 'SURFACE_LIST_EXCL="[^"]*" in GROUP_MB '"'"'[^'"'"']*'"'" "$tmp/err")
+group=${excl##*GROUP_MB \'}
+group=${group%\'}
+[ "$group" = "Arm_gmb" ] || { echo "FAIL: the error names no group to mend ($excl)"; fails=$((fails + 1)); }
+sed "s#<GROUP_MB NAME=\"$group\"#<GROUP_MB NAME=\"$group\" ${excl%% in GROUP_MB*}#" \
+  "$rejects/15_group_surfaces_without_char.xml" >"$tmp/excl_mended.xml"
+expect 0 "the suggested SURFACE_LIST_EXCL mends the contact" -- "$check" "$tmp/excl_mended.xml"
+
 if [ "$fails" -ne 0 ]; then echo "$fails check(s) failed"; exit 1; fi
 echo "all manikin-check tool tests passed"
