@@ -4,11 +4,13 @@
 add_library(manikin_sim
   src/compile.cc
   src/compile_contacts.cc
+  src/compile_fe.cc
   src/compile_loads.cc
   src/compile_outputs.cc
   src/compile_sensors.cc
   src/compile_tree.cc
   src/contacts.cc
+  src/contacts_fe.cc
   src/dynamics.cc
   src/integrate.cc
   src/joint_coordinates.cc

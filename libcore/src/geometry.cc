@@ -477,6 +477,70 @@ Eigen::Vector3d CalcEllipsoidRadialPoint(const Ellipsoid& e, const Eigen::Vector
   return e.center + e.R * sp.y;
 }
 
+PointSurfaceDistance CalcEllipsoidPointDistance(const Ellipsoid& e, const Eigen::Vector3d& p_W) {
+  CheckEllipsoid(e, "CalcEllipsoidPointDistance");
+  PointSurfaceDistance out;
+  const Shape shape = MakeShape(e);
+  const Vector3d p = e.R.transpose() * (p_W - e.center);  // local
+  SurfacePoint sp;
+  if (!ProjectAndEvaluate(shape, p, &sp)) return out;  // the centre: no direction
+  auto finish = [&](const SurfacePoint& x, bool converged) {
+    const Vector3d n = x.g.normalized();
+    out.converged = converged;
+    out.distance = n.dot(p - x.y);
+    out.point = e.center + e.R * x.y;
+    out.normal = e.R * n;
+    return out;
+  };
+  // The residual r_i = t_i . (p - x) in the tangent basis of the normal at x; with
+  // s = N . (p - x), its Jacobian for a tangential step delta_j followed by the radial
+  // projection is J_ij = -t_i . dp_j - s t_i . dN_j (dp, dN as in PointDerivatives).
+  const double scale = shape.a.maxCoeff();
+  for (int k = 0; k < 30; ++k) {
+    const double gn = sp.g.norm();
+    const Vector3d N = sp.g / gn;
+    Vector3d t1, t2;
+    TangentBasis(N, &t1, &t2);
+    const Vector3d d = p - sp.y;
+    const Eigen::Vector2d r(t1.dot(d), t2.dot(d));
+    if (r.norm() <= 1e-12 * scale) return finish(sp, true);
+    const double s = N.dot(d);
+    const double inv_gy = 1.0 / sp.g.dot(sp.y);
+    const std::array<Vector3d, 2> t = {t1, t2};
+    Eigen::Matrix2d J;
+    for (int j = 0; j < 2; ++j) {
+      const Vector3d dp = t[j] - sp.y * (sp.g.dot(t[j]) * inv_gy);
+      const Vector3d Hdp = sp.h.cwiseProduct(dp);
+      const Vector3d dN = (Hdp - N * N.dot(Hdp)) / gn;
+      for (int i = 0; i < 2; ++i) J(i, j) = -t[i].dot(dp) - s * t[i].dot(dN);
+    }
+    const Eigen::Vector2d delta = J.partialPivLu().solve(-r);
+    if (!delta.allFinite()) break;
+    // Backtrack until the residual decreases (a step at most half the largest semi-axis).
+    double lambda = std::min(1.0, 0.5 * scale / std::max(delta.norm(), 1e-300));
+    bool accepted = false;
+    SurfacePoint trial;
+    for (int ls = 0; ls < 20 && !accepted; ++ls, lambda *= 0.5) {
+      if (!ProjectAndEvaluate(shape, sp.y + lambda * (delta[0] * t1 + delta[1] * t2), &trial))
+        continue;
+      const Vector3d Nt = trial.g.normalized();
+      Vector3d u1, u2;
+      TangentBasis(Nt, &u1, &u2);
+      const Vector3d dt = p - trial.y;
+      accepted = Eigen::Vector2d(u1.dot(dt), u2.dot(dt)).norm() < r.norm();
+    }
+    if (!accepted) break;
+    sp = trial;
+    out.iterations = k + 1;
+  }
+  // Not settled: the radial point (its distance bounds the true one's size from above).
+  SurfacePoint radial;
+  ProjectAndEvaluate(shape, p, &radial);
+  PointSurfaceDistance fallback = finish(radial, false);
+  fallback.distance = (p.norm() >= radial.y.norm() ? 1.0 : -1.0) * (p - radial.y).norm();
+  return fallback;
+}
+
 double CalcEllipsoidBoundingRadius(const Ellipsoid& e) {
   CheckEllipsoid(e, "CalcEllipsoidBoundingRadius");
   // max |y|^2 subject to sum |y_i / a_i|^n = 1 is, by Hölder with exponents n/2 and

@@ -30,6 +30,7 @@ std::optional<Model> Compiler::Run() {
   JointStateChanges();
   Surfaces();
   SurfaceGroups();
+  FeModels();
   Contacts();
   Outputs();
   if (diag_.error_count() > errors_before) return std::nullopt;

@@ -207,11 +207,6 @@ void Compiler::Contacts() {
   for (ElementIndex e = 0; e < static_cast<ElementIndex>(ix_.elements().size()); ++e) {
     const Node& n = *ix_.at(e).node;
     if (n.name != "CONTACT.MB_MB" && n.name != "CONTACT.MB_FE") continue;
-    if (n.name == "CONTACT.MB_FE") {
-      diag_.Warning(ix_.Loc(e),
-                    ix_.Describe(e) + ": contacts with FE surfaces are not simulated yet");
-      continue;
-    }
     Contact ct;
     ct.name = std::string(Trim(n.Value("NAME")));
     ct.path = ix_.Path(e);
@@ -234,9 +229,18 @@ void Compiler::Contacts() {
       if (const ElementIndex f = Ref(ix_, fc, "FRIC_FUNC", kRefFunction); f != kNoElement)
         ct.friction_function = UsedFunction(fc, f);
     }
+    ct.first_pair = static_cast<int>(model_.contact_pairs.size());
+    if (n.name == "CONTACT.MB_FE") {
+      // Node to surface, the FE nodes against the multibody surfaces (compile_fe.cc).
+      ct.first_fe_pair = static_cast<int>(model_.fe_contact_pairs.size());
+      if (!FeContactPairs(e, fc, type)) continue;
+      ct.nfe_pairs = static_cast<int>(model_.fe_contact_pairs.size()) - ct.first_fe_pair;
+      contact_index_[e] = static_cast<int>(model_.contacts.size());
+      model_.contacts.push_back(std::move(ct));
+      continue;
+    }
     const std::vector<int> masters = SurfaceList(e, "MASTER_SURFACE");
     const std::vector<int> slaves = SurfaceList(e, "SLAVE_SURFACE");
-    ct.first_pair = static_cast<int>(model_.contact_pairs.size());
     std::map<int, std::optional<LoadCharacteristic>> char_of;  // surface -> its characteristic
     // The surfaces of each side whose CHAR the CONTACT_TYPE needs and that have none.
     std::vector<int> master_missing, slave_missing;

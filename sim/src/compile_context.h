@@ -117,6 +117,8 @@ struct Frame {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
 };
 
+struct FeScratch;  // compile_fe.cc
+
 class Compiler {
  public:
   Compiler(const DeckIndex& ix, Diagnostics& diag) : ix_(ix), diag_(diag) {}
@@ -236,6 +238,25 @@ class Compiler {
   std::optional<LoadCharacteristic> Series(ElementIndex user, const LoadCharacteristic& a,
                                            const LoadCharacteristic& b);
 
+  // FE_MODEL: nodes (each on the body of its SUPPORT, from its design position), shell
+  // elements, parts and GROUP_FE (compile_fe.cc).
+  void FeModels();
+  void FeNodes(FeScratch& x);     // COORDINATE.CARTESIAN
+  void FeParts(FeScratch& x);     // PART with its PROPERTY.SHELL and material
+  void FeElements(FeScratch& x);  // ELEMENT.TRIAD3 / QUAD4
+  // SUPPORT: each node on one body, at its design position in the body's link frame; the
+  // nodes and their areas into the model.
+  void FeSupports(FeScratch& x, const Kinematics& design);
+  void FeGroups();  // GROUP_FE
+
+  // The GROUP_FE a MASTER_SURFACE / SLAVE_SURFACE list names (Model::fe_groups).
+  std::vector<int> FeGroupList(ElementIndex e, std::string_view attr);
+
+  // CONTACT.MB_FE `e`: a pair of each multibody surface of one side with each FE group of
+  // the other, with the characteristic its CONTACT_TYPE takes; false (with a diagnostic)
+  // when the contact cannot be compiled.
+  bool FeContactPairs(ElementIndex e, ElementIndex force_char, const std::string& type);
+
   void Contacts();
 
   // The TIME_HISTORY_* lists: every OUTPUT_* they name (or ALL of a kind) becomes channels.
@@ -301,6 +322,11 @@ class Compiler {
   std::map<ElementIndex, int> surface_index_;
   std::vector<ElementIndex> surface_element_;
   std::map<ElementIndex, int> contact_index_;
+  std::map<ElementIndex, int> part_index_;      // PART -> Model::fe_parts
+  std::vector<ElementIndex> fe_part_element_;   // Model::fe_parts -> PART
+  std::map<ElementIndex, int> fe_group_index_;  // GROUP_FE -> Model::fe_groups
+  // FE_MODEL -> its element IDs -> Model::fe_elements
+  std::map<ElementIndex, std::map<int, int>> fe_element_of_;
   std::optional<Kinematics> initial_kin_;
 };
 

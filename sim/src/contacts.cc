@@ -21,7 +21,9 @@ double ThroughDepth(const Surface& a, const Surface& b) {
 // sliding speeds (m/s) and wide enough to stay stable at the models' 1e-5 s step.
 constexpr double kFrictionVelocity = 1e-2;  // [m/s]
 
-PlacedSurface Place(const Kinematics& kin, const Surface& s) {
+}  // namespace
+
+PlacedSurface PlaceSurface(const Kinematics& kin, const Surface& s) {
   PlacedSurface p;
   Eigen::Matrix3d R_WL = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_WL = Eigen::Vector3d::Zero();
@@ -44,6 +46,8 @@ PlacedSurface Place(const Kinematics& kin, const Surface& s) {
   }
   return p;
 }
+
+namespace {
 
 AlignedBox Box(const Surface& s, const PlacedSurface& p, double boundary_width) {
   switch (s.kind) {
@@ -232,7 +236,7 @@ void SelectCandidates(const Model& m, const Kinematics& kin, const AbaWorkspace*
   }
   for (int sf : c.surfaces) {
     if (c.placed_stamp[sf] != stamp) continue;
-    c.placed[sf] = Place(kin, m.surfaces[sf]);
+    c.placed[sf] = PlaceSurface(kin, m.surfaces[sf]);
     c.boxes[sf] = Box(m.surfaces[sf], c.placed[sf], c.boundary_width[sf]);
   }
   c.candidates.clear();
@@ -329,6 +333,7 @@ void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, Ele
   cache.powered.clear();
   loads.contact_offset = s.contact_offset;
   loads.active_pairs = 0;
+  loads.active_fe_nodes = 0;
   loads.deep_pair = -1;
   if (m.contact_pairs.empty()) return;
   if (cache.warm.size() != m.contact_pairs.size()) BuildCache(m, cache);
@@ -425,7 +430,7 @@ std::vector<PairDistance> CalcContactPairDistances(const Model& m, const Kinemat
     const ContactPair& cp = m.contact_pairs[p];
     const Surface& sa = m.surfaces[cp.surface_a];
     const Surface& sb = m.surfaces[cp.surface_b];
-    const PlacedSurface a = Place(kin, sa), b = Place(kin, sb);
+    const PlacedSurface a = PlaceSurface(kin, sa), b = PlaceSurface(kin, sb);
     PairDistance r;
     r.pair = static_cast<int>(p);
     // The thinner surface: A is always an ellipsoid; B an ellipsoid, a cylinder or a plane.

@@ -111,13 +111,18 @@ BodyIndex Model::AddBody(const std::string& name, LinkIndex link,
   return nbody() - 1;
 }
 
-void Model::ResetInitialState() {
-  q0 = Eigen::VectorXd::Zero(nq);
-  v0 = Eigen::VectorXd::Zero(nv);
+Eigen::VectorXd Model::NeutralPositions() const {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
   for (LinkIndex i = 0; i < nlink(); ++i) {
-    if (link_primitive[i] == Primitive::kSpherical) q0[link_q[i]] = 1.0;
-    if (link_primitive[i] == Primitive::kFree) q0[link_q[i] + 3] = 1.0;
+    if (link_primitive[i] == Primitive::kSpherical) q[link_q[i]] = 1.0;
+    if (link_primitive[i] == Primitive::kFree) q[link_q[i] + 3] = 1.0;
   }
+  return q;
+}
+
+void Model::ResetInitialState() {
+  q0 = NeutralPositions();
+  v0 = Eigen::VectorXd::Zero(nv);
   joint_locked0.assign(joint_name.size(), false);
 }
 

@@ -75,6 +75,7 @@ void CalcDynamics(const Model& m, const State& s, Data& d) {
   L.gimbal_guarded.reserve(m.restraints.size());  // never grown by a step
   CalcRestraintLoads(m, s, d.kin, L, d.aba.merge_locked ? &d.aba : nullptr);
   CalcContactLoads(m, s, d.kin, L, d.contact_cache, d.aba.merge_locked ? &d.aba : nullptr);
+  if (!m.fe_contact_pairs.empty()) CalcFeContactLoads(m, s, d.kin, L);
   CalcFieldForces(m, d.kin, s.time, d.f_field);
   d.f_total.resize(m.nlink());
   for (LinkIndex i = 0; i < m.nlink(); ++i) d.f_total[i] = d.f_field[i] + L.f_ext[i];

@@ -7,6 +7,7 @@ add_executable(manikin_sim_tests
   contact_test.cc
   dynamics_kernels_test.cc
   dynamics_test.cc
+  fe_contact_test.cc
   injury_run_test.cc
   integrate_test.cc
   jntpos_import_test.cc

@@ -122,6 +122,17 @@ TEST(StepAllocationTest, EulerStepsOfThePedestrianExampleDoNotAllocate) {
   EXPECT_EQ(AllocationsAfterTheFirstStep(m, 1000), 0);
 }
 
+// Facet contact (CONTACT.MB_FE): a box whose facet bottom rests on a plane, touching
+// through every step.
+TEST(StepAllocationTest, StepsWithFacetContactDoNotAllocate) {
+  Diagnostics diag;
+  const std::optional<Model> m = CompileDeckFile(
+      std::string(MANIKIN_SOURCE_DIR) + "/tests/data/facets/box_on_plane.xml", {}, diag);
+  ASSERT_TRUE(m.has_value());
+  ASSERT_EQ(m->fe_contact_pairs.size(), 1u);
+  EXPECT_EQ(AllocationsAfterTheFirstStep(*m, 1000), 0);
+}
+
 TEST(StepAllocationTest, RungeKuttaStepsOfThePedestrianExampleDoNotAllocate) {
   Model m = Pedestrian();
   m.runge_kutta = true;

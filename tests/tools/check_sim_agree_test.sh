@@ -17,7 +17,7 @@ diagnostics() { grep -E '^[^ ]+:([0-9]+:)? (error|warning): ' "$1" || true; }
 decks=0
 refused=0
 cd "$src" || exit 1
-for deck in tests/data/compile-rejects/*.xml tests/data/bad-decks/*.xml models/*.xml \
+for deck in tests/data/compile-rejects/*.xml tests/data/bad-decks/*.xml tests/data/facets/*.xml models/*.xml \
   models/validation/*.xml; do
   decks=$((decks + 1))
   "$check" "$deck" -I models >"$tmp/check.out" 2>"$tmp/check.err"

@@ -111,6 +111,21 @@ double CalcEllipsoidSupportValue(const Ellipsoid& e, const Eigen::Vector3d& d_W)
 // The point where the ray from the centre through p meets the surface (p != center).
 Eigen::Vector3d CalcEllipsoidRadialPoint(const Ellipsoid& e, const Eigen::Vector3d& p_W);
 
+// The nearest point of the ellipsoid's surface to p and the signed distance to it (positive
+// outside, negative inside), for any degree: Newton on the two tangential conditions of the
+// nearest point, started from the radial point, each iterate projected radially onto the
+// surface (docs/theory/facets.md). `converged` is false at the centre or when the iteration
+// does not settle (a point deeper than the surface's radius of curvature); the distance is
+// then the radial one, an upper bound of the depth's size.
+struct PointSurfaceDistance {
+  bool converged = false;
+  double distance = 0.0;                             // [m] signed, < 0 inside
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   // [m] nearest surface point, world
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // outward unit normal there
+  int iterations = 0;
+};
+PointSurfaceDistance CalcEllipsoidPointDistance(const Ellipsoid& e, const Eigen::Vector3d& p_W);
+
 // The radius of the smallest sphere about the centre that holds the ellipsoid, exact for
 // every degree: sqrt(||(a_i^2)||_r) with r = n / (n - 2) (max a_i for n = 2, sqrt(a^2 +
 // b^2 + c^2) as n -> infinity).

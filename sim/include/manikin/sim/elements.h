@@ -130,6 +130,44 @@ struct Surface {
   int characteristic = -1;  // CHAR: index into Model::contact_characteristics, or -1
 };
 
+// ---------------------------------------------------------------------------- Facet surfaces
+
+// FE_MODEL meshes of massless contact shells (docs/theory/facets.md): every node is carried
+// rigidly by the body of its SUPPORT, so a facet surface moves with the multibody model and
+// adds no degree of freedom.
+struct FeNode {
+  LinkIndex link = -1;                            // the supporting body's link (kWorld: fixed)
+  Eigen::Vector3d p_L = Eigen::Vector3d::Zero();  // [m] position in the link frame
+};
+
+struct FeElement {
+  std::array<int, 4> node = {-1, -1, -1, -1};  // Model::fe_nodes; node[3] = -1 for ELEMENT.TRIAD3
+  int part = -1;                               // Model::fe_parts
+  int nnodes() const { return node[3] < 0 ? 3 : 4; }
+};
+
+struct FePart {
+  std::string name, path;
+  SourceLoc loc;
+  double thickness = 0.0;  // [m] PROPERTY.SHELL THICK: the contact surface lies at half of it
+};
+
+// FE_MODEL: its nodes and elements are the ranges [first, first + n) of the model's tables.
+struct FeModel {
+  std::string name, path;
+  SourceLoc loc;
+  int first_node = 0, nnodes = 0;
+  int first_element = 0, nelements = 0;
+};
+
+// GROUP_FE: elements (by PART_LIST or ELEMENT_LIST) and the nodes they hold, ascending.
+struct FeGroup {
+  std::string name, path;
+  SourceLoc loc;
+  std::vector<int> elements;  // Model::fe_elements
+  std::vector<int> nodes;     // Model::fe_nodes
+};
+
 // ---------------------------------------------------------------------------- Switches
 
 enum class SwitchKind { kTime, kSensor, kLogic, kMultiPort };
@@ -198,6 +236,8 @@ struct Contact {
   double boundary_width = 0.0;  // [m] of planes (BOUNDARY_WIDTH, INF allowed)
   int first_pair = 0;           // into Model::contact_pairs
   int npairs = 0;
+  int first_fe_pair = 0;  // CONTACT.MB_FE: into Model::fe_contact_pairs
+  int nfe_pairs = 0;
 };
 
 // One candidate pair (the hot data of the contact loop: indices only; the tables are pooled
@@ -211,6 +251,21 @@ struct ContactPair {
   int slave() const { return a_is_master ? surface_b : surface_a; }
   int characteristic = 0;  // Model::characteristics: force [N] of penetration [m], per CONTACT_TYPE
   int hysteresis = 0;      // index into State::hysteresis
+};
+
+// A CONTACT.MB_FE pair: the nodes of an FE group against one multibody surface, node to
+// surface (docs/theory/facets.md): a node deeper than half its shell's thickness in the
+// surface is pushed out along the surface's normal.
+struct FeContactPair {
+  int contact = 0;
+  int surface = 0;  // Model::surfaces: an ellipsoid or a plane
+  int group = 0;    // Model::fe_groups
+  bool surface_is_master = true;
+  // CONTACT_MODEL="STRESS": the characteristic gives a stress [Pa] of the penetration [m] and
+  // a node carries it over its share of the area; "FORCE": a force [N] per node.
+  bool stress = false;
+  int characteristic = 0;    // Model::characteristics
+  int first_hysteresis = 0;  // one state per node of the group, in the group's order
 };
 
 }  // namespace manikin::sim

@@ -72,8 +72,9 @@ struct ElementLoads {
   // [W] (npairs) power of each pair's forces on the two bodies, F_B . (v_B - v_A) at the
   // contact point: > 0 when the pair gives energy to the bodies, < 0 when it takes it.
   std::vector<double> contact_pair_power;
-  int active_pairs = 0;  // pairs touching in this evaluation
-  int deep_pair = -1;    // a pair penetrating deeper than its ellipsoid allows, or -1
+  int active_pairs = 0;     // pairs touching in this evaluation
+  int active_fe_nodes = 0;  // CONTACT.MB_FE nodes touching in this evaluation
+  int deep_pair = -1;       // a pair penetrating deeper than its ellipsoid allows, or -1
   // Workspace of CalcRestraintLoads (at most six entries): one restraint's coordinates
   // [m | rad], their rates [m/s | rad/s] and the generalised loads [N | N*m].
   std::vector<double> restraint_x, restraint_xd, restraint_Q;
@@ -188,6 +189,18 @@ struct PairDistance {
 // geometry query (ellipsoid pairs cold-started): a few microseconds a pair, for reports at
 // the start of a run, not for the step.
 std::vector<PairDistance> CalcContactPairDistances(const Model& model, const Kinematics& kin);
+
+// A surface in the reference space at the link poses of `kin`.
+PlacedSurface PlaceSurface(const Kinematics& kin, const Surface& s);
+
+// CONTACT.MB_FE loads (docs/theory/facets.md): each node of a pair's FE group deeper than
+// half its shell's thickness in the pair's multibody surface is pushed out along the
+// surface's normal, by the characteristic's force, or its stress times the node's area;
+// with damping, friction and hysteresis as for MB contacts (one state per node). Adds to
+// the sums CalcContactLoads set (f_ext, contact force and penetration per contact,
+// dissipated power); call it after CalcContactLoads.
+void CalcFeContactLoads(const Model& model, const State& state, const Kinematics& kin,
+                        ElementLoads& loads);
 
 // Velocity [m/s] of the point of `link` at p_W (reference space), in reference axes.
 Eigen::Vector3d CalcPointVelocity(const Kinematics& kin, LinkIndex link,

@@ -118,6 +118,17 @@ struct Model {
   std::vector<PrescribedMotion> prescribed;
   std::vector<Contact> contacts;
   std::vector<ContactPair> contact_pairs;
+  // ---- Facet surfaces (FE_MODEL): nodes carried by bodies, shell elements, groups.
+  std::vector<FeModel> fe_models;
+  std::vector<FeNode> fe_nodes;
+  std::vector<int> fe_node_id;            // (nnode) the deck's node ID, for reports
+  std::vector<double> fe_node_area;       // [m^2] (nnode) its share of its elements' areas
+  std::vector<double> fe_node_thickness;  // [m] (nnode) the thickest shell it is a node of
+  std::vector<FeElement> fe_elements;
+  std::vector<int> fe_element_id;  // (nelement) the deck's element ID
+  std::vector<FePart> fe_parts;
+  std::vector<FeGroup> fe_groups;
+  std::vector<FeContactPair> fe_contact_pairs;
 
   // ---- Output (docs/file-formats.md).
   std::vector<Sensor> probes;                // signals of OUTPUT_BODY, _BODY_REL, _JOINT_CONSTRAINT
@@ -151,6 +162,9 @@ struct Model {
                     double mass, const Eigen::Vector3d& com_B, const Eigen::Matrix3d& I_com_B);
   // Identity quaternions and zeros in q0/v0 for everything added so far.
   void ResetInitialState();
+  // The positions of the design configuration, in which the deck gives its geometry: every
+  // joint coordinate zero (identity rotations).
+  Eigen::VectorXd NeutralPositions() const;
 };
 
 // What changes during a run.
