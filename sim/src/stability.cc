@@ -94,8 +94,56 @@ void CheckContactStability(const Model& m, Diagnostics& diag) {
   }
 }
 
+// CONTACT.MB_FE: the nodes of a group act in parallel on their bodies, so a pair's
+// stiffness and damping are the sums over its nodes (times each node's area for a STRESS
+// characteristic), against the reduced mass of the surface's body and the lightest body
+// that carries nodes of the group: the case of every node touching at once (a face resting
+// on a plane), the most demanding one.
+void CheckFeContactStability(const Model& m, Diagnostics& diag) {
+  const double dt = m.time_step;
+  for (const FeContactPair& p : m.fe_contact_pairs) {
+    const Contact& c = m.contacts[p.contact];
+    const FeGroup& g = m.fe_groups[p.group];
+    const LoadCharacteristic& ch = m.characteristics[p.characteristic];
+    double area = 0.0, lightest = INFINITY;
+    for (int nd : g.nodes) {
+      area += p.stress ? m.fe_node_area[nd] : 1.0;
+      const LinkIndex l = m.fe_nodes[nd].link;
+      if (l != kWorld && m.link_body[l] >= 0)
+        lightest = std::min(lightest, m.body_mass[m.link_body[l]]);
+    }
+    double inv = std::isfinite(lightest) && lightest > 0 ? 1.0 / lightest : 0.0;
+    const int b = m.surfaces[p.surface].frame.body;
+    if (b >= 0 && m.body_mass[b] > 0) inv += 1.0 / m.body_mass[b];
+    if (!(inv > 0)) continue;
+    const double m_eff = 1.0 / inv;
+    const double k =
+        area * std::max(MaxSlope(ch.load_function),
+                        ch.hysteresis_model == HysteresisModel::kNone ? 0.0 : ch.hysteresis_slope);
+    const double damp =
+        area * (ch.damping_coefficient * MaxValue(ch.damping_amplification_function, 1.0) +
+                c.damping_coefficient * MaxValue(c.damping_amplification, 1.0));
+    const double k_limit = 4.0 * m_eff / (dt * dt), c_limit = 2.0 * m_eff / dt;
+    const std::string pair = "contact '" + c.name + "' with all " + std::to_string(g.nodes.size()) +
+                             " nodes of GROUP_FE '" + g.name + "' touching '" +
+                             m.surfaces[p.surface].name + "'";
+    if (k > k_limit) {
+      diag.Warning(c.loc, pair + ": stiffness " + Num(k) + " is beyond the stability limit " +
+                              Num(k_limit) + " of the time step " + Num(dt) +
+                              " s for the reduced mass " + Num(m_eff) +
+                              " kg; the run may become unstable");
+    }
+    if (damp > c_limit) {
+      diag.Warning(c.loc, pair + ": damping " + Num(damp) + " is beyond the stability limit " +
+                              Num(c_limit) + " of the time step " + Num(dt) +
+                              " s for the reduced mass " + Num(m_eff) + " kg");
+    }
+  }
+}
+
 void CheckStability(const Model& m, Diagnostics& diag) {
   CheckContactStability(m, diag);
+  CheckFeContactStability(m, diag);
   if (m.restraints.empty() || m.nv == 0) return;
   State s = MakeInitialState(m);
   Kinematics kin;

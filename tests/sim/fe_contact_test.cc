@@ -220,6 +220,25 @@ TEST(FacetTest, EnergyBalanceOfADroppedBox) {
   EXPECT_LT(s.work_dissipated, -0.9 * scale);
 }
 
+// The compile-time stability check sums a group's node stiffnesses: k A against the box's
+// 10 kg at 1e-5 s (limit 4 m / dt^2 = 4e11 N/m).
+TEST(FacetTest, StiffFacetContactIsWarnedAbout) {
+  Diagnostics diag;
+  const auto ok = CompileText(BoxDeck(10, 1e7, 0.1, kFloorPlane));
+  ASSERT_TRUE(ok.model);
+  CheckStability(*ok.model, diag);
+  EXPECT_EQ(Lines(diag), "");
+  const auto stiff = CompileText(BoxDeck(10, 1e14, 0.1, kFloorPlane));
+  ASSERT_TRUE(stiff.model);
+  CheckStability(*stiff.model, diag);
+  EXPECT_NE(Lines(diag).find("warning: contact 'Floor_cnt' with all 121 nodes of GROUP_FE "
+                             "'Skin_gfe' touching 'Floor_srf': stiffness 4e+12 is beyond the "
+                             "stability limit 4e+11 of the time step 1e-05 s for the reduced mass "
+                             "10 kg; the run may become unstable"),
+            std::string::npos)
+      << Lines(diag);
+}
+
 // The nearest-point query of the contact, against a dense sampling of the surface, for an
 // ellipsoid and a superellipsoid, inside and outside.
 TEST(FacetTest, PointDistanceMatchesSampledSurface) {
