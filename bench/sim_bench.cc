@@ -17,6 +17,7 @@
 #include "manikin/core/deck_reader.h"
 #include "manikin/scale/scale.h"
 #include "manikin/sim/compile.h"
+#include "manikin/sim/forces.h"
 #include "manikin/sim/run.h"
 #include "manikin/sim/step.h"
 
@@ -327,6 +328,93 @@ void BM_RungeKuttaCost(benchmark::State& st) {
   st.counters["rk4_in_euler_steps"] = us[1] / us[0];
 }
 BENCHMARK(BM_RungeKuttaCost)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Issue 16: CONTACT.MB_FE of a 5,041-node skin (a 1.4 m square sheet, 2 cm spacing, 2 mm
+// shells, in ten strips each supported on its own fixed body) against ten ellipsoids
+// resting 1 mm into it and two planes (the floor 1 mm below its shells, a wall beside it):
+// the cost of the facet contact's loads in one evaluation, and the nodes touching.
+std::string FacetSheetDeck() {
+  const int n = 70;  // quads per side
+  const double side = 1.4, h = side / n;
+  std::ostringstream x;
+  x.precision(10);
+  x << "<MADYMO>\n<CONTROL_ANALYSIS.TIME TIME_END=\"0.01\" TIME_STEP=\"1e-5\"/>\n"
+    << "<SYSTEM.MODEL NAME=\"S\">\n";
+  for (int b = 0; b < 10; ++b) {
+    x << "<BODY.RIGID NAME=\"Strip" << b << "\" MASS=\"1\" INERTIA=\"0.1 0.1 0.1 0 0 0\"/>\n"
+      << "<JOINT.BRAC NAME=\"Strip" << b << "_jnt\"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB "
+      << "BODY=\"Strip" << b << "\"/></JOINT.BRAC>\n";
+    x << "<BODY.RIGID NAME=\"Ball" << b << "\" MASS=\"2\" INERTIA=\"0.01 0.01 0.01 0 0 0\"/>\n"
+      << "<JOINT.FREE NAME=\"Ball" << b << "_jnt\"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB "
+      << "BODY=\"Ball" << b << "\"/></JOINT.FREE>\n"
+      << "<INITIAL.JOINT_POS JOINT=\"Ball" << b << "_jnt\" D1=\"" << -0.55 + 0.12 * b << "\" D2=\""
+      << (b % 2 ? 0.3 : -0.3) << "\" D3=\"0.1\"/>\n"
+      << "<SURFACE.ELLIPSOID NAME=\"Ball" << b << "_ell\" SEMI_AXIS=\"0.1 0.08 0.101\" "
+      << "CHAR=\"Skin_chr\"><CRDSYS_OBJECT_1.MB BODY=\"Ball" << b << "\"/></SURFACE.ELLIPSOID>\n";
+  }
+  x << "<FE_MODEL NAME=\"Skin_fem\">\n<COORDINATE.CARTESIAN><![CDATA[\n| ID XI YI ZI |\n";
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      x << 1 + i + j * (n + 1) << " " << -0.5 * side + h * i << " " << -0.5 * side + h * j
+        << " 0\n";
+  x << "]]></COORDINATE.CARTESIAN>\n<ELEMENT.QUAD4><![CDATA[\n| ID PART N1 N2 N3 N4 |\n";
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const int a = 1 + i + j * (n + 1);
+      x << 1 + i + j * n << " 1 " << a << " " << a + 1 << " " << a + n + 2 << " " << a + n + 1
+        << "\n";
+    }
+  }
+  x << "]]></ELEMENT.QUAD4>\n<PART ID=\"1\" NAME=\"Skin_prt\" MATERIAL=\"Skin_mat\" "
+    << "PROPERTY=\"Skin_prp\"/>\n<MATERIAL.NULL NAME=\"Skin_mat\" CONTACT_CHAR=\"Skin_chr\"/>\n"
+    << "<PROPERTY.SHELL NAME=\"Skin_prp\" THICK=\"0.002\"/>\n";
+  for (int b = 0; b < 10; ++b) {  // strips of 7 or 8 node rows
+    x << "<SUPPORT NAME=\"Strip" << b << "_sup\" BODY=\"/S/Strip" << b << "\" NODE_LIST=\"";
+    for (int j = b * (n + 1) / 10; j < (b + 1) * (n + 1) / 10; ++j)
+      for (int i = 0; i <= n; ++i) x << 1 + i + j * (n + 1) << " ";
+    x << "\"/>\n";
+  }
+  x << "<GROUP_FE NAME=\"Skin_gfe\" PART_LIST=\"Skin_prt\"/>\n</FE_MODEL>\n"
+    << "<SURFACE.PLANE NAME=\"Floor_pln\" POINT_1=\"-1 -1 -0.002\" POINT_2=\"1 -1 -0.002\" "
+    << "POINT_3=\"-1 1 -0.002\" CHAR=\"Skin_chr\"/>\n"
+    << "<SURFACE.PLANE NAME=\"Wall_pln\" POINT_1=\"0.8 -1 0\" POINT_2=\"0.8 -1 1\" "
+    << "POINT_3=\"0.8 1 0\" CHAR=\"Skin_chr\"/>\n"
+    << "<CHARACTERISTIC.CONTACT NAME=\"Skin_chr\" CONTACT_MODEL=\"STRESS\" "
+       "LOAD_FUNC=\"Skin_fun\"/>\n"
+    << "<FUNCTION.XY NAME=\"Skin_fun\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 0\n1 1e7\n"
+    << "]]></TABLE></FUNCTION.XY>\n<CONTACT.MB_FE NAME=\"Skin_cnt\" MASTER_SURFACE=\"";
+  for (int b = 0; b < 10; ++b) x << "Ball" << b << "_ell ";
+  x << "Floor_pln Wall_pln\" SLAVE_SURFACE=\"/S/Skin_fem/Skin_gfe\"><CONTACT_FORCE.CHAR "
+    << "CONTACT_TYPE=\"MASTER\"/></CONTACT.MB_FE>\n</SYSTEM.MODEL>\n</MADYMO>\n";
+  return x.str();
+}
+
+void BM_FacetContactLoads(benchmark::State& st) {
+  Diagnostics diag;
+  const Deck deck = ReadDeckFromText(FacetSheetDeck(), "facets.xml", {}, diag);
+  CheckDeck(deck, diag);
+  const DeckIndex index(deck, diag);
+  const std::optional<sim::Model> m =
+      diag.HasErrors() ? std::nullopt : sim::CompileDeck(index, diag);
+  if (!m) {
+    st.SkipWithError("the facet deck does not compile");
+    return;
+  }
+  const sim::State s = sim::MakeInitialState(*m);
+  sim::Data d;
+  sim::CalcDynamics(*m, s, d);
+  for (auto _ : st) {
+    d.loads.f_ext.assign(m->nlink(), Vector6d::Zero());
+    d.loads.contact_force.assign(m->contacts.size(), Eigen::Vector3d::Zero());
+    d.loads.active_fe_nodes = 0;
+    sim::CalcFeContactLoads(*m, s, d.kin, d.loads);
+    benchmark::DoNotOptimize(d.loads.f_ext.data());
+  }
+  st.counters["nodes"] = static_cast<double>(m->fe_nodes.size());
+  st.counters["pairs"] = static_cast<double>(m->fe_contact_pairs.size());
+  st.counters["touching"] = d.loads.active_fe_nodes;
+}
+BENCHMARK(BM_FacetContactLoads)->Unit(benchmark::kMicrosecond);
 
 // Issue 7: manikin-scale's work for one family member (the small female of Table 5.1):
 // read the .par and the target, scale every number of the pedestrian, place it on the

@@ -33,6 +33,59 @@ std::vector<ElementIndex> Children(const DeckIndex& ix, ElementIndex parent,
   return out;
 }
 
+// The box of nodes [first, first + count) of the group's order, in link coordinates,
+// padded by a relative 1e-6 so that the float box holds the double positions.
+FeNodeBox BoxOf(const Model& m, const std::vector<int>& nodes, int first, int count) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  for (int i = first; i < first + count; ++i) {
+    lo = lo.cwiseMin(m.fe_nodes[nodes[i]].p_L);
+    hi = hi.cwiseMax(m.fe_nodes[nodes[i]].p_L);
+  }
+  const Eigen::Vector3d pad =
+      Eigen::Vector3d::Constant(1e-6 * (1.0 + lo.cwiseAbs().maxCoeff() + hi.cwiseAbs().maxCoeff()));
+  return {(lo - pad).cast<float>(), (hi + pad).cast<float>(), first, count};
+}
+
+// Splits nodes [first, first + count) at the median of the box's longest axis until a leaf
+// holds at most kLeaf; box `at` is written, its children appended as a pair.
+constexpr int kLeaf = 8;
+void SplitBox(const Model& m, FeGroup& g, int at) {
+  const int first = g.boxes[at].first, count = g.boxes[at].count;
+  if (count <= kLeaf) return;
+  const Eigen::Vector3f extent = g.boxes[at].max - g.boxes[at].min;
+  int axis = 0;
+  extent.maxCoeff(&axis);
+  const auto begin = g.nodes.begin() + first, end = begin + count, mid = begin + count / 2;
+  std::nth_element(begin, mid, end,
+                   [&](int a, int b) { return m.fe_nodes[a].p_L[axis] < m.fe_nodes[b].p_L[axis]; });
+  const int child = static_cast<int>(g.boxes.size());
+  g.boxes.push_back(BoxOf(m, g.nodes, first, count / 2));
+  g.boxes.push_back(BoxOf(m, g.nodes, first + count / 2, count - count / 2));
+  g.boxes[at].first = child;
+  g.boxes[at].count = 0;
+  SplitBox(m, g, child);
+  SplitBox(m, g, child + 1);
+}
+
+// Orders a group's nodes by section (supporting link) and builds each section's box tree.
+void BuildNodeTrees(const Model& m, FeGroup& g) {
+  std::stable_sort(g.nodes.begin(), g.nodes.end(),
+                   [&](int a, int b) { return m.fe_nodes[a].link < m.fe_nodes[b].link; });
+  for (size_t i = 0; i < g.nodes.size();) {
+    size_t j = i;
+    while (j < g.nodes.size() && m.fe_nodes[g.nodes[j]].link == m.fe_nodes[g.nodes[i]].link) ++j;
+    FeSection sec;
+    sec.link = m.fe_nodes[g.nodes[i]].link;
+    sec.root = static_cast<int>(g.boxes.size());
+    g.boxes.push_back(BoxOf(m, g.nodes, static_cast<int>(i), static_cast<int>(j - i)));
+    SplitBox(m, g, sec.root);
+    g.sections.push_back(sec);
+    i = j;
+  }
+  for (int nd : g.nodes)
+    g.max_half_thickness = std::max(g.max_half_thickness, 0.5 * m.fe_node_thickness[nd]);
+}
+
 }  // namespace
 
 // One FE_MODEL's tables as the deck gives them, while it is compiled.
@@ -293,6 +346,7 @@ void Compiler::FeGroups() {
     }
     group.elements.assign(elements.begin(), elements.end());
     group.nodes.assign(nodes.begin(), nodes.end());
+    BuildNodeTrees(model_, group);
     fe_group_index_[g] = static_cast<int>(model_.fe_groups.size());
     model_.fe_groups.push_back(std::move(group));
   }

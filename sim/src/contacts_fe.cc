@@ -26,7 +26,16 @@ bool NodePenetration(const Surface& sf, const PlacedSurface& ps, double boundary
     if (!(pen > 0.0)) return false;
     return IsOverFinitePlane(pl, x - height * normal, boundary_width);
   }
-  const PointSurfaceDistance d = CalcEllipsoidPointDistance(ps.ellipsoid, x);
+  // A cheap lower bound first: with u = y / a (local y), the unit ball of the degree's norm
+  // is the ellipsoid, and |dy| >= a_min |du| >= a_min (||u||_n - 1) outside it; a node
+  // farther than its half-thickness cannot touch, and most candidates of a tree's leaf are.
+  const Ellipsoid& e = ps.ellipsoid;
+  const double f = CalcEllipsoidImplicit(e, x);  // ||u||_n^n - 1
+  if (f > 0.0) {
+    const double norm = e.degree == 2.0 ? std::sqrt(f + 1.0) : std::pow(f + 1.0, 1.0 / e.degree);
+    if (e.semi_axes.minCoeff() * (norm - 1.0) > half_thickness) return false;
+  }
+  const PointSurfaceDistance d = CalcEllipsoidPointDistance(e, x);
   pen = half_thickness - d.distance;
   normal = d.normal;
   return pen > 0.0 && normal.allFinite() && !normal.isZero(0.0);
@@ -34,61 +43,117 @@ bool NodePenetration(const Surface& sf, const PlacedSurface& ps, double boundary
 
 }  // namespace
 
+namespace {
+
+// The bound of a surface the nodes are tested against, in a section's link frame: a sphere
+// (centre, radius) for an ellipsoid, a half-space (normal, offset) for a plane.
+struct SurfaceBound {
+  bool plane = false;
+  Eigen::Vector3d c_or_n = Eigen::Vector3d::Zero();
+  double r_or_d = 0.0;
+};
+
+// Whether box b can hold a node within `reach` of the surface's bound.
+bool BoxNear(const FeNodeBox& b, const SurfaceBound& s, double reach) {
+  const Eigen::Vector3d lo = b.min.cast<double>(), hi = b.max.cast<double>();
+  if (s.plane) {
+    // The lowest point of the box over the plane (normal n, n . x = d on the plane).
+    double h = -s.r_or_d;
+    for (int i = 0; i < 3; ++i) h += s.c_or_n[i] * (s.c_or_n[i] > 0 ? lo[i] : hi[i]);
+    return h <= reach;
+  }
+  const Eigen::Vector3d q = s.c_or_n.cwiseMax(lo).cwiseMin(hi);
+  const double r = s.r_or_d + reach;
+  return (q - s.c_or_n).squaredNorm() <= r * r;
+}
+
+// One node of pair p (the k-th of its group) against the placed surface: its loads.
+void NodeLoads(const Model& m, const Kinematics& kin, const FeContactPair& p,
+               const PlacedSurface& ps, int k, ElementLoads& loads) {
+  const Contact& ct = m.contacts[p.contact];
+  const Surface& sf = m.surfaces[p.surface];
+  const int nd = m.fe_groups[p.group].nodes[k];
+  const FeNode& node = m.fe_nodes[nd];
+  Eigen::Vector3d x = node.p_L;
+  if (node.link != kWorld) {
+    const SpatialTransform& X = kin.X_link_world[node.link];
+    x = X.r + X.E.transpose() * node.p_L;
+  }
+  double pen = 0.0;
+  Eigen::Vector3d n;
+  if (!NodePenetration(sf, ps, ct.boundary_width, x, 0.5 * m.fe_node_thickness[nd], pen, n)) return;
+  // The node's velocity relative to the surface's body, at the node.
+  const Eigen::Vector3d v_rel =
+      CalcPointVelocity(kin, node.link, x) - CalcPointVelocity(kin, sf.frame.link, x);
+  const double rate = -v_rel.dot(n);  // > 0 while the node goes deeper
+  HysteresisState& h = loads.hysteresis[p.first_hysteresis + k];
+  const CharacteristicLoad l = Evaluate(m.characteristics[p.characteristic], h, pen, rate);
+  // STRESS: the characteristic's loads are stresses over the node's area.
+  const double area = p.stress ? m.fe_node_area[nd] : 1.0;
+  const double amp = ct.damping_amplification ? ct.damping_amplification->Evaluate(pen) : 1.0;
+  const double elastic = area * l.elastic;
+  const double damping = area * (l.damping + ct.damping_coefficient * amp * rate);
+  const double Fn = std::max(0.0, elastic + damping + area * l.friction);
+  const Eigen::Vector3d v_t = v_rel - v_rel.dot(n) * n;
+  const double slip = v_t.norm();
+  Eigen::Vector3d F = Fn * n;  // on the node, out of the surface
+  double friction_power = 0.0;
+  if (slip > 0.0 && (ct.friction_coefficient > 0.0 || ct.friction_function)) {
+    const double mu =
+        ct.friction_function ? ct.friction_function->Evaluate(slip) : ct.friction_coefficient;
+    const double Ft = mu * Fn * std::tanh(slip / kFrictionVelocity);
+    F -= Ft * (v_t / slip);
+    friction_power = -Ft * slip;
+  }
+  ApplyForce(kin, node.link, x, F, loads.f_ext);
+  ApplyForce(kin, sf.frame.link, x, -F, loads.f_ext);
+  loads.dissipation_power += friction_power - (Fn - elastic) * rate;
+  // The force on the slave side.
+  loads.contact_force[p.contact] += p.surface_is_master ? F : Eigen::Vector3d(-F);
+  loads.contact_penetration[p.contact] = std::max(loads.contact_penetration[p.contact], pen);
+  ++loads.active_fe_nodes;
+}
+
+}  // namespace
+
 void CalcFeContactLoads(const Model& m, const State& /*s*/, const Kinematics& kin,
                         ElementLoads& loads) {
   for (const FeContactPair& p : m.fe_contact_pairs) {
-    const Contact& ct = m.contacts[p.contact];
     const Surface& sf = m.surfaces[p.surface];
     const FeGroup& g = m.fe_groups[p.group];
     const PlacedSurface ps = PlaceSurface(kin, sf);
-    // Quick reject by the surface's bounding sphere (planes: none).
-    const bool ellipsoid = sf.kind == SurfaceKind::kEllipsoid;
-    const double bound =
-        ellipsoid ? CalcEllipsoidBoundingRadius(ps.ellipsoid) : std::numeric_limits<double>::max();
-    const LoadCharacteristic& ch = m.characteristics[p.characteristic];
-    for (size_t k = 0; k < g.nodes.size(); ++k) {
-      const int nd = g.nodes[k];
-      const FeNode& node = m.fe_nodes[nd];
-      Eigen::Vector3d x = node.p_L;
-      if (node.link != kWorld) {
-        const SpatialTransform& X = kin.X_link_world[node.link];
-        x = X.r + X.E.transpose() * node.p_L;
+    const bool plane = sf.kind == SurfaceKind::kPlane;
+    const Eigen::Vector3d n_W = plane ? CalcPlaneNormal(ps.plane) : Eigen::Vector3d::Zero();
+    const double radius = plane ? 0.0 : CalcEllipsoidBoundingRadius(ps.ellipsoid);
+    for (const FeSection& sec : g.sections) {
+      // The surface's bound in the section's link frame, where its box tree is.
+      SurfaceBound b;
+      b.plane = plane;
+      Eigen::Matrix3d E = Eigen::Matrix3d::Identity();
+      Eigen::Vector3d r = Eigen::Vector3d::Zero();
+      if (sec.link != kWorld) E = kin.X_link_world[sec.link].E, r = kin.X_link_world[sec.link].r;
+      if (plane) {
+        b.c_or_n = E * n_W;
+        b.r_or_d = n_W.dot(ps.plane.p1 - r);
+      } else {
+        b.c_or_n = E * (ps.ellipsoid.center - r);
+        b.r_or_d = radius;
       }
-      const double half = 0.5 * m.fe_node_thickness[nd];
-      if (ellipsoid && (x - ps.ellipsoid.center).norm() > bound + half) continue;
-      double pen = 0.0;
-      Eigen::Vector3d n;
-      if (!NodePenetration(sf, ps, ct.boundary_width, x, half, pen, n)) continue;
-      // The node's velocity relative to the surface's body, at the node.
-      const Eigen::Vector3d v_rel =
-          CalcPointVelocity(kin, node.link, x) - CalcPointVelocity(kin, sf.frame.link, x);
-      const double rate = -v_rel.dot(n);  // > 0 while the node goes deeper
-      HysteresisState& h = loads.hysteresis[p.first_hysteresis + static_cast<int>(k)];
-      CharacteristicLoad l = Evaluate(ch, h, pen, rate);
-      // STRESS: the characteristic's loads are stresses over the node's area.
-      const double area = p.stress ? m.fe_node_area[nd] : 1.0;
-      const double amp = ct.damping_amplification ? ct.damping_amplification->Evaluate(pen) : 1.0;
-      const double elastic = area * l.elastic;
-      const double damping = area * (l.damping + ct.damping_coefficient * amp * rate);
-      const double Fn = std::max(0.0, elastic + damping + area * l.friction);
-      const Eigen::Vector3d v_t = v_rel - v_rel.dot(n) * n;
-      const double slip = v_t.norm();
-      Eigen::Vector3d F = Fn * n;  // on the node, out of the surface
-      double friction_power = 0.0;
-      if (slip > 0.0 && (ct.friction_coefficient > 0.0 || ct.friction_function)) {
-        const double mu =
-            ct.friction_function ? ct.friction_function->Evaluate(slip) : ct.friction_coefficient;
-        const double Ft = mu * Fn * std::tanh(slip / kFrictionVelocity);
-        F -= Ft * (v_t / slip);
-        friction_power = -Ft * slip;
+      // The tree, depth first, with a fixed stack (no allocation in the step).
+      int stack[64];
+      int top = 0;
+      stack[top++] = sec.root;
+      while (top > 0) {
+        const FeNodeBox& box = g.boxes[stack[--top]];
+        if (!BoxNear(box, b, g.max_half_thickness)) continue;
+        if (box.count > 0) {
+          for (int k = box.first; k < box.first + box.count; ++k)
+            NodeLoads(m, kin, p, ps, k, loads);
+        } else if (top + 2 <= 64) {
+          stack[top++] = box.first;
+          stack[top++] = box.first + 1;
+        }
       }
-      ApplyForce(kin, node.link, x, F, loads.f_ext);
-      ApplyForce(kin, sf.frame.link, x, -F, loads.f_ext);
-      loads.dissipation_power += friction_power - (Fn - elastic) * rate;
-      // The force on the slave side.
-      loads.contact_force[p.contact] += p.surface_is_master ? F : Eigen::Vector3d(-F);
-      loads.contact_penetration[p.contact] = std::max(loads.contact_penetration[p.contact], pen);
-      ++loads.active_fe_nodes;
     }
   }
 }

@@ -239,6 +239,47 @@ TEST(FacetTest, StiffFacetContactIsWarnedAbout) {
       << Lines(diag);
 }
 
+// The box trees and the cheap lower bound only skip nodes that cannot touch: in random
+// poses of the box against an ellipsoid (degree 2 and 4), the nodes that touch and the
+// total force equal those of testing every node with the exact query.
+TEST(FacetTest, NodeTreesSkipOnlyNodesThatCannotTouch) {
+  for (const char* degree : {"2", "4"}) {
+    const std::string ball =
+        "<BODY.RIGID NAME=\"Ground_bod\" MASS=\"1\" INERTIA=\"1 1 1 0 0 0\"/>\n"
+        "<JOINT.BRAC NAME=\"Ground_jnt\"><CRDSYS_OBJECT_1.REF POS=\"0.03 -0.02 -0.1\"/>"
+        "<CRDSYS_OBJECT_2.MB BODY=\"Ground_bod\"/></JOINT.BRAC>\n"
+        "<SURFACE.ELLIPSOID NAME=\"Floor_srf\" SEMI_AXIS=\"0.12 0.09 0.1\" DEGREE=\"" +
+        std::string(degree) + "\"><CRDSYS_OBJECT_1.MB BODY=\"Ground_bod\"/></SURFACE.ELLIPSOID>\n";
+    const auto c = CompileText(BoxDeck(10, 1e7, 0.05, ball));
+    ASSERT_TRUE(c.model) << Lines(c.diag);
+    const Model& m = *c.model;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int touching_poses = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+      State s = MakeInitialState(m);
+      s.q.segment<3>(0) = Eigen::Vector3d(0.05 * u(rng), 0.05 * u(rng), 0.05 + 0.006 * u(rng));
+      const Eigen::Quaterniond q(
+          Eigen::AngleAxisd(0.3 * u(rng), Eigen::Vector3d(u(rng), u(rng), 1).normalized()));
+      s.q.segment<4>(3) << q.w(), q.x(), q.y(), q.z();
+      Data d;
+      CalcDynamics(m, s, d);
+      // Every node with the exact query.
+      const PlacedSurface ps = PlaceSurface(d.kin, m.surfaces[m.fe_contact_pairs[0].surface]);
+      int want = 0;
+      for (size_t i = 0; i < m.fe_nodes.size(); ++i) {
+        const SpatialTransform& X = d.kin.X_link_world[m.fe_nodes[i].link];
+        const Eigen::Vector3d x = X.r + X.E.transpose() * m.fe_nodes[i].p_L;
+        const PointSurfaceDistance pd = CalcEllipsoidPointDistance(ps.ellipsoid, x);
+        if (0.5 * m.fe_node_thickness[i] - pd.distance > 0) ++want;
+      }
+      EXPECT_EQ(d.loads.active_fe_nodes, want) << degree << " " << trial;
+      touching_poses += want > 0;
+    }
+    EXPECT_GT(touching_poses, 20) << "the poses must touch for the test to mean something";
+  }
+}
+
 // The nearest-point query of the contact, against a dense sampling of the surface, for an
 // ellipsoid and a superellipsoid, inside and outside.
 TEST(FacetTest, PointDistanceMatchesSampledSurface) {

@@ -160,12 +160,30 @@ struct FeModel {
   int first_element = 0, nelements = 0;
 };
 
-// GROUP_FE: elements (by PART_LIST or ELEMENT_LIST) and the nodes they hold, ascending.
+// A box of a group's node tree, in the link frame of its section (static: the nodes do not
+// move on their link). A leaf holds nodes [first, first + count) of the group's order; an
+// inner box its two children at `first` and `first + 1` (count = 0).
+struct FeNodeBox {
+  Eigen::Vector3f min, max;  // [m] padded outward to hold the double positions
+  int first = 0, count = 0;
+};
+
+// The nodes of a group carried by one link, with the root of their box tree.
+struct FeSection {
+  LinkIndex link = -1;
+  int root = 0;  // into FeGroup::boxes
+};
+
+// GROUP_FE: elements (by PART_LIST or ELEMENT_LIST) and the nodes they hold, ordered by
+// section (the link that carries them) and, within one, by the leaves of its box tree.
 struct FeGroup {
   std::string name, path;
   SourceLoc loc;
   std::vector<int> elements;  // Model::fe_elements
   std::vector<int> nodes;     // Model::fe_nodes
+  std::vector<FeSection> sections;
+  std::vector<FeNodeBox> boxes;
+  double max_half_thickness = 0.0;  // [m] of its nodes' shells
 };
 
 // ---------------------------------------------------------------------------- Switches
