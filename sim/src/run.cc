@@ -107,6 +107,17 @@ KinematicsGeometry Geometry(const Model& m) {
         break;
     }
   }
+  // Each FE_MODEL as a node set, its quadrilaterals as two triangles each.
+  for (const FeModel& fm : m.fe_models) {
+    KinematicsNodeSet ns{fm.path, fm.nnodes, {}};
+    for (int el = fm.first_element; el < fm.first_element + fm.nelements; ++el) {
+      const std::array<int, 4>& n = m.fe_elements[el].node;
+      auto local = [&](int i) { return n[i] - fm.first_node; };
+      ns.triangles.push_back({local(0), local(1), local(2)});
+      if (n[3] >= 0) ns.triangles.push_back({local(0), local(2), local(3)});
+    }
+    g.node_sets.push_back(std::move(ns));
+  }
   for (const auto& [name, members] : m.surface_groups) {
     KinematicsSurfaceGroup group{name, {}};
     for (int s : members) group.surfaces.push_back(m.surfaces[s].path);
@@ -504,6 +515,7 @@ class RunRecorder {
       : m_(m),
         files_(files),
         poses_(m.nbody()),
+        nodes_(m.fe_nodes.size()),
         dof_stamp_(3 * m.njoint(), -1),
         dof_values_(3 * m.njoint()),
         constraint_stamp_(2 * m.njoint(), -1),
@@ -515,7 +527,18 @@ class RunRecorder {
   std::string WriteKinematics(const State& s, const Data& d) {
     for (BodyIndex b = 0; b < m_.nbody(); ++b)
       poses_[b] = Pose(m_.body_X_link[b] * d.kin.X_link_world[m_.body_link[b]]);
-    if (std::string err = files_.kinematics.Append(s.time, poses_); !err.empty()) return err;
+    // The facet nodes, in the order of the FE models (the file's node sets).
+    for (size_t i = 0; i < m_.fe_nodes.size(); ++i) {
+      const FeNode& n = m_.fe_nodes[i];
+      Eigen::Vector3d x = n.p_L;
+      if (n.link != kWorld) {
+        const SpatialTransform& X = d.kin.X_link_world[n.link];
+        x = X.r + X.E.transpose() * n.p_L;
+      }
+      nodes_[i] = {x.x(), x.y(), x.z()};
+    }
+    if (std::string err = files_.kinematics.Append(s.time, poses_, nodes_); !err.empty())
+      return err;
     // The JNTPOS file follows the animation grid: a settling run is imported from its last
     // frame (or the one nearest a time), which needs no finer grid than the pictures. The
     // frame's joints, types and names are built once; each frame sets the values.
@@ -603,6 +626,7 @@ class RunRecorder {
   RunFiles& files_;
   std::vector<double> row_;
   std::vector<KinematicsPose> poses_;
+  std::vector<std::array<double, 3>> nodes_;  // facet node positions of a frame
   std::vector<int> dof_stamp_;
   std::vector<std::vector<double>> dof_values_;
   std::vector<double> x_, xd_;

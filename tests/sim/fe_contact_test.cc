@@ -6,14 +6,17 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <sstream>
 #include <string>
 
 #include "deck_test_util.h"
 #include "manikin/core/geometry.h"
+#include "manikin/core/kinematics_file.h"
 #include "manikin/sim/dynamics.h"
 #include "manikin/sim/forces.h"
+#include "manikin/sim/run.h"
 #include "manikin/sim/step.h"
 
 namespace manikin::sim {
@@ -278,6 +281,38 @@ TEST(FacetTest, NodeTreesSkipOnlyNodesThatCannotTouch) {
     }
     EXPECT_GT(touching_poses, 20) << "the poses must touch for the test to mean something";
   }
+}
+
+// The kinematics file carries each FE model as a node set (its quadrilaterals as two
+// triangles) and every frame the nodes' positions, which follow their body.
+TEST(FacetTest, KinematicsFileHoldsTheFacetNodes) {
+  Diagnostics diag;
+  const std::optional<Model> m = CompileDeckFile(
+      std::string(MANIKIN_SOURCE_DIR) + "/tests/data/facets/box_on_plane.xml", {}, diag);
+  ASSERT_TRUE(m);
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "manikin_facet_kin_test").string();
+  std::filesystem::remove_all(dir);
+  RunOptions opt;
+  opt.run_dir = dir;
+  opt.end_time = 0.005;
+  std::ostringstream log;
+  ASSERT_TRUE(RunSimulation(*m, opt, log).completed) << log.str();
+  const ReadResult<KinematicsFile> k = ReadKinematicsFile(dir + "/box_on_plane.kin.h5");
+  ASSERT_TRUE(k.ok()) << k.error();
+  ASSERT_EQ(k.value->geometry.node_sets.size(), 1u);
+  const KinematicsNodeSet& ns = k.value->geometry.node_sets[0];
+  EXPECT_EQ(ns.name, "/S/Skin_fem");
+  EXPECT_EQ(ns.node_count, 25);
+  EXPECT_EQ(ns.triangles.size(), 32u);
+  ASSERT_GE(k.value->frames.size(), 2u);
+  const KinematicsFrame& last = k.value->frames.back();
+  ASSERT_EQ(last.p_WN.size(), 25u);
+  // Node 13 (the centre) rides 5 cm below the box's origin.
+  const KinematicsPose& box = last.X_WB[0];
+  EXPECT_NEAR(last.p_WN[12][2], box.p[2] - 0.05, 1e-12);
+  EXPECT_NEAR(last.p_WN[12][0], box.p[0], 1e-12);
+  std::filesystem::remove_all(dir);
 }
 
 // The nearest-point query of the contact, against a dense sampling of the surface, for an

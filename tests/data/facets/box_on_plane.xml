@@ -1,6 +1,4 @@
-<!-- A 10 kg box on a free joint whose bottom is a facet square (0.2 m, 4 x 4 quads, 2 mm
-     null shells) resting on a plane under gravity with a linear stress characteristic:
-     the small facet test deck (tests/sim/step_alloc_test.cc runs it). -->
+<!-- A 10 kg box whose bottom is a facet square (0.2 m, 4 x 4 quads, 2 mm null shells) resting on a plane (tests/data/facets/README.md) -->
 <MADYMO RELEASE="R7.6">
 <CONTROL_ANALYSIS.TIME TIME_END="0.05" TIME_STEP="1e-5"/>
 <SYSTEM.MODEL NAME="S">
