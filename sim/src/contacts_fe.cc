@@ -13,8 +13,7 @@ namespace {
 constexpr double kFrictionVelocity = 1e-2;  // [m/s]
 
 // The penetration of a node at x (its shell's half-thickness included) into the surface,
-// and the outward normal of the surface there; false when the node is apart. `reach` is
-// how far from the surface a node can touch (the largest half-thickness of the group).
+// and the outward normal of the surface there; false when the node is apart.
 bool NodePenetration(const Surface& sf, const PlacedSurface& ps, double boundary_width,
                      const Eigen::Vector3d& x, double half_thickness, double& pen,
                      Eigen::Vector3d& normal) {
@@ -40,10 +39,6 @@ bool NodePenetration(const Surface& sf, const PlacedSurface& ps, double boundary
   normal = d.normal;
   return pen > 0.0 && normal.allFinite() && !normal.isZero(0.0);
 }
-
-}  // namespace
-
-namespace {
 
 // The bound of a surface the nodes are tested against, in a section's link frame: a sphere
 // (centre, radius) for an ellipsoid, a half-space (normal, offset) for a plane.
