@@ -586,7 +586,10 @@ std::vector<ElementSpec> BuildSchema() {
         Ref("DAMP_VEL_FUNC", kRefFunction, "Damping load as a function of velocity"),
         Ref("DAMP_AMP_FUNC", kRefFunction, "Damping amplification as a function of the deflection")};
     if (contact) {
-      a.insert(a.begin(), Enum("CONTACT_MODEL", "FORCE|STRESS", "Force from penetration or stress")
+      a.insert(a.begin(), Enum("CONTACT_MODEL", "FORCE|STRESS",
+                                   "FORCE: a force [N] of the penetration (per pair, or per FE "
+                                   "node); STRESS: a stress [Pa] over each FE node's area "
+                                   "(docs/theory/facets.md)")
                               .Default("FORCE"));
     }
     return a;
@@ -666,7 +669,9 @@ std::vector<ElementSpec> BuildSchema() {
                .required_children = {"CONTACT_FORCE.CHAR"},
                .group = "Contacts and loads"});
   s.push_back({.name = "CONTACT.MB_FE",
-               .meaning = "Contact between multibody surfaces and FE surfaces",
+               .meaning = "Contact between multibody surfaces (ellipsoids, planes) on one side and "
+                          "GROUP_FE on the other: each FE node against each surface, node to "
+                          "surface (docs/theory/facets.md)",
                .ref_class = kRefContact,
                .attributes = Named(contact),
                .children = {"CONTACT_FORCE.CHAR", "COMMENT"},
@@ -907,7 +912,9 @@ std::vector<ElementSpec> BuildSchema() {
 
   // ---------------------------------------------------------------- FE models
   s.push_back({.name = "FE_MODEL",
-               .meaning = "A finite element model: nodes, elements, parts",
+               .meaning = "A finite element model: nodes, elements, parts; its nodes are "
+                          "given in the design configuration (every joint coordinate zero) "
+                          "and each is carried by the body of its SUPPORT (docs/theory/facets.md)",
                .ref_class = kRefFeModel,
                .attributes = Named({}),
                .children = {"CONTROL_FE_MODEL", "CONTROL_FE_TIME_STEP", "TABLE", "COORDINATE.CARTESIAN",
@@ -943,12 +950,16 @@ std::vector<ElementSpec> BuildSchema() {
   s.push_back({.name = "PROPERTY.SHELL",
                .meaning = "Shell element property",
                .ref_class = kRefProperty,
-               .attributes = Named({Real("THICK", "m", "Thickness").Required().In(kPositive)}),
+               .attributes = Named({Real("THICK", "m", "Thickness: contact starts half of it off the mid-surface")
+                                        .Required()
+                                        .In(kPositive)}),
                .group = "FE models"});
   s.push_back({.name = "MATERIAL.NULL",
                .meaning = "Material without stiffness (contact surfaces only)",
                .ref_class = kRefMaterial,
-               .attributes = Named({Ref("CONTACT_CHAR", kRefCharContact, "Contact characteristic")}),
+               .attributes = Named({Ref("CONTACT_CHAR", kRefCharContact,
+                                        "The FE side's contact characteristic (CONTACT_TYPE of "
+                                        "that side)")}),
                .group = "FE models"});
   s.push_back({.name = "MATERIAL.ISOLIN",
                .meaning = "Isotropic linear elastic material",
@@ -960,7 +971,7 @@ std::vector<ElementSpec> BuildSchema() {
                                     Ref("CONTACT_CHAR", kRefCharContact, "Contact characteristic")}),
                .group = "FE models"});
   s.push_back({.name = "SUPPORT",
-               .meaning = "Ties FE nodes rigidly to a body",
+               .meaning = "Ties FE nodes rigidly to a body (each node to exactly one)",
                .attributes = Named({Ref("BODY", kRefBody, "Body").Required(),
                                     RealList("NODE_LIST", "", "Node IDs").Required()}),
                .group = "FE models"});
