@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <sstream>
 #include <string>
@@ -312,6 +314,39 @@ TEST(FacetTest, KinematicsFileHoldsTheFacetNodes) {
   const KinematicsPose& box = last.X_WB[0];
   EXPECT_NEAR(last.p_WN[12][2], box.p[2] - 0.05, 1e-12);
   EXPECT_NEAR(last.p_WN[12][0], box.p[0], 1e-12);
+  std::filesystem::remove_all(dir);
+}
+
+// OUTPUT_CONTACT of an MB_FE contact: its force on the slave side (the facet mesh) and its
+// deepest penetration, at rest the weight and m g / (k A) (the box of box_on_plane.xml:
+// 10 kg, 0.2 m square, 1e7 Pa/m).
+TEST(FacetTest, ContactOutputOfAFacetContact) {
+  std::ifstream in(std::string(MANIKIN_SOURCE_DIR) + "/tests/data/facets/box_on_plane.xml");
+  std::string deck((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  deck.replace(deck.find("</SYSTEM.MODEL>"), 15,
+               "<OUTPUT_CONTACT NAME=\"Floor_out\" CONTACT_LIST=\"Floor_cnt\"/>\n</SYSTEM.MODEL>\n"
+               "<CONTROL_OUTPUT TIME_STEP=\"1e-4\"><TIME_HISTORY_CONTACT "
+               "CONTACT_OUTPUT_LIST=\"ALL\"/></CONTROL_OUTPUT>");
+  const auto c = CompileText(deck, "box_out.xml");
+  ASSERT_TRUE(c.model) << Lines(c.diag);
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "manikin_facet_output_test").string();
+  std::filesystem::remove_all(dir);
+  RunOptions opt;
+  opt.run_dir = dir;
+  opt.end_time = 0.2;
+  std::ostringstream log;
+  ASSERT_TRUE(RunSimulation(*c.model, opt, log).completed) << log.str();
+  std::ifstream csv(dir + "/box_out.cntfrc.csv");
+  std::string line, last;
+  while (std::getline(csv, line)) last = line;
+  std::vector<double> v;
+  std::stringstream row(last);
+  for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+  ASSERT_EQ(v.size(), 6u) << last;  // time, x, y, z, resultant, penetration
+  EXPECT_NEAR(v[0], 0.2, 1e-12);
+  EXPECT_NEAR(v[3], 10 * 9.81, 1e-3 * 10 * 9.81);
+  EXPECT_NEAR(v[5], 10 * 9.81 / (1e7 * 0.04), 1e-3 * 10 * 9.81 / (1e7 * 0.04));
   std::filesystem::remove_all(dir);
 }
 
