@@ -234,6 +234,12 @@ void Compiler::Contacts() {
       // Node to surface, the FE nodes against the multibody surfaces (compile_fe.cc).
       ct.first_fe_pair = static_cast<int>(model_.fe_contact_pairs.size());
       if (!FeContactPairs(e, fc, type)) continue;
+      if (ct.correct_initial) {
+        diag_.Warning(ix_.Loc(e), ix_.Describe(e) +
+                                      ": INITIAL_TYPE=\"CORRECT\" is not applied to FE contacts "
+                                      "yet: nodes that start inside a surface are pushed out from "
+                                      "the first step");
+      }
       ct.nfe_pairs = static_cast<int>(model_.fe_contact_pairs.size()) - ct.first_fe_pair;
       contact_index_[e] = static_cast<int>(model_.contacts.size());
       model_.contacts.push_back(std::move(ct));

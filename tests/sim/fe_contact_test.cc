@@ -350,6 +350,18 @@ TEST(FacetTest, ContactOutputOfAFacetContact) {
   std::filesystem::remove_all(dir);
 }
 
+// What FE contacts do not do yet is said, not done silently.
+TEST(FacetTest, CorrectInitialIsSaidToBeNotAppliedYet) {
+  std::string deck = BoxDeck(10, 1e7, 0.1, kFloorPlane);
+  deck.replace(deck.find("DAMP_COEF=\"5e4\""), 0, "INITIAL_TYPE=\"CORRECT\" ");
+  const auto c = CompileText(deck);
+  ASSERT_TRUE(c.model) << Lines(c.diag);
+  EXPECT_NE(Lines(c.diag).find("warning: CONTACT.MB_FE 'Floor_cnt': INITIAL_TYPE=\"CORRECT\" is "
+                               "not applied to FE contacts yet"),
+            std::string::npos)
+      << Lines(c.diag);
+}
+
 // The nearest-point query of the contact, against a dense sampling of the surface, for an
 // ellipsoid and a superellipsoid, inside and outside.
 TEST(FacetTest, PointDistanceMatchesSampledSurface) {
