@@ -167,14 +167,8 @@ class SchemaChecker {
     const IndexedElement& x = ix_.at(e);
     const Node& n = *x.node;
     if (spec.content == Content::kText) return;
-    std::string text;
     int text_line = n.line;
-    for (const Node& c : n.children) {
-      if (c.kind == NodeKind::kText && !Trim(c.text).empty()) {
-        if (text.empty()) text_line = c.line;
-        text += c.text;
-      }
-    }
+    const std::string text = n.ContentText(text_line);
     if (spec.content == Content::kElements) {
       if (!text.empty()) {
         diag_.Error(ix_.LocAt(x.document, text_line),

@@ -1,5 +1,7 @@
 #include "manikin/core/deck.h"
 
+#include "manikin/core/text.h"
+
 namespace manikin {
 
 const Attribute* Node::FindAttribute(std::string_view attr) const {
@@ -47,6 +49,16 @@ std::string Node::Text() const {
   std::string s;
   for (const Node& c : children) {
     if (c.kind == NodeKind::kText) s += c.text;
+  }
+  return s;
+}
+
+std::string Node::ContentText(int& line) const {
+  std::string s;
+  for (const Node& c : children) {
+    if (c.kind != NodeKind::kText || Trim(c.text).empty()) continue;
+    if (s.empty()) line = c.line;
+    s += c.text;
   }
   return s;
 }

@@ -232,14 +232,8 @@ std::optional<PiecewiseLinear> FunctionFromDeck(const DeckIndex& index,
   }
 
   // The CDATA text: the text children concatenated, starting at the first non-blank one.
-  std::string text;
   int text_line = tn.line;
-  for (const Node& c : tn.children) {
-    if (c.kind == NodeKind::kText && !Trim(c.text).empty()) {
-      if (text.empty()) text_line = c.line;
-      text += c.text;
-    }
-  }
+  const std::string text = tn.ContentText(text_line);
 
   // Parse it; any problem in the text means no function.
   const SourceLoc start = index.LocAt(t.document, text_line);

@@ -325,8 +325,12 @@ class Compiler {
   std::map<ElementIndex, int> part_index_;      // PART -> Model::fe_parts
   std::vector<ElementIndex> fe_part_element_;   // Model::fe_parts -> PART
   std::map<ElementIndex, int> fe_group_index_;  // GROUP_FE -> Model::fe_groups
-  // FE_MODEL -> its element IDs -> Model::fe_elements
-  std::map<ElementIndex, std::map<int, int>> fe_element_of_;
+  // FE_MODEL -> its index in Model::fe_models and its element IDs -> Model::fe_elements
+  struct FeModelIds {
+    int model = 0;
+    std::map<int, int> element_of;
+  };
+  std::map<ElementIndex, FeModelIds> fe_model_of_;
   std::optional<Kinematics> initial_kin_;
 };
 

@@ -12,14 +12,8 @@ namespace {
 // quietly: the checker has reported every malformed row, which is left out here too.
 Table FeTable(const DeckIndex& ix, ElementIndex e) {
   const Node& n = *ix.at(e).node;
-  std::string text;
   int text_line = n.line;
-  for (const Node& c : n.children) {
-    if (c.kind == NodeKind::kText && !Trim(c.text).empty()) {
-      if (text.empty()) text_line = c.line;
-      text += c.text;
-    }
-  }
+  const std::string text = n.ContentText(text_line);
   Diagnostics quiet;
   return ParseTable(text, *FindTableSpec(n.name), ix.LocAt(ix.at(e).document, text_line), quiet);
 }
@@ -100,6 +94,18 @@ struct FeScratch {
   std::map<int, int> element_of;  // element ID -> Model::fe_elements
 };
 
+namespace {
+
+// Twice the element's vector area at the design positions: (p2 - p1) x (p3 - p1) for a
+// triangle, (p3 - p1) x (p4 - p2) for a quadrilateral (exact for a planar one).
+Eigen::Vector3d AreaVector(const FeScratch& x, const FeElement& el) {
+  auto at = [&](int i) { return x.p_W[el.node[i] - x.fm.first_node]; };
+  return el.nnodes() == 3 ? Eigen::Vector3d((at(1) - at(0)).cross(at(2) - at(0)))
+                          : Eigen::Vector3d((at(2) - at(0)).cross(at(3) - at(1)));
+}
+
+}  // namespace
+
 void Compiler::FeModels() {
   // Link poses of the design configuration (every joint coordinate zero), in which the
   // deck gives node coordinates, as it gives its joint frames.
@@ -114,16 +120,14 @@ void Compiler::FeModels() {
     if (ix_.at(e).node->name != "FE_MODEL") continue;
     FeScratch x;
     x.element = e;
-    x.fm.name = std::string(Trim(ix_.at(e).node->Value("NAME")));
     x.fm.path = ix_.Path(e);
-    x.fm.loc = ix_.Loc(e);
     x.fm.first_node = static_cast<int>(model_.fe_nodes.size());
     x.fm.first_element = static_cast<int>(model_.fe_elements.size());
     FeNodes(x);
     FeParts(x);
     FeElements(x);
     FeSupports(x, design);
-    fe_element_of_[e] = std::move(x.element_of);
+    fe_model_of_[e] = {static_cast<int>(model_.fe_models.size()), std::move(x.element_of)};
     model_.fe_models.push_back(std::move(x.fm));
   }
   FeGroups();
@@ -153,9 +157,6 @@ void Compiler::FeParts(FeScratch& x) {
   // contacts through the part's material.
   for (ElementIndex pe : Children(ix_, x.element, "PART")) {
     FePart part;
-    part.name = std::string(Trim(ix_.at(pe).node->Value("NAME")));
-    part.path = ix_.Path(pe);
-    part.loc = ix_.Loc(pe);
     const ElementIndex prop = Ref(ix_, pe, "PROPERTY", kRefProperty);
     if (prop != kNoElement) part.thickness = Number(ix_, prop, "THICK", 0.0);
     const ElementIndex mat = Ref(ix_, pe, "MATERIAL", kRefMaterial);
@@ -206,8 +207,7 @@ void Compiler::FeElements(FeScratch& x) {
         if (!ok) continue;
         // A degenerate element has no normal and no area to carry a stress.
         auto at = [&](int i) { return x.p_W[el.node[i] - x.fm.first_node]; };
-        const Eigen::Vector3d n = k == 3 ? Eigen::Vector3d((at(1) - at(0)).cross(at(2) - at(0)))
-                                         : Eigen::Vector3d((at(2) - at(0)).cross(at(3) - at(1)));
+        const Eigen::Vector3d n = AreaVector(x, el);
         double edge2 = 0.0;
         for (int i = 0; i < k; ++i)
           edge2 = std::max(edge2, (at((i + 1) % k) - at(i)).squaredNorm());
@@ -220,7 +220,6 @@ void Compiler::FeElements(FeScratch& x) {
           continue;
         }
         model_.fe_elements.push_back(el);
-        model_.fe_element_id.push_back(id);
       }
     }
   }
@@ -271,7 +270,6 @@ void Compiler::FeSupports(FeScratch& x, const Kinematics& design) {
       }
     }
     model_.fe_nodes.push_back(node);
-    model_.fe_node_id.push_back(x.node_id[i]);
     model_.fe_node_area.push_back(0.0);
     model_.fe_node_thickness.push_back(0.0);
   }
@@ -280,9 +278,7 @@ void Compiler::FeSupports(FeScratch& x, const Kinematics& design) {
   for (int el = x.fm.first_element; el < x.fm.first_element + x.fm.nelements; ++el) {
     const FeElement& fe = model_.fe_elements[el];
     const int k = fe.nnodes();
-    auto at = [&](int i) { return x.p_W[fe.node[i] - x.fm.first_node]; };
-    const double area = 0.5 * (k == 3 ? (at(1) - at(0)).cross(at(2) - at(0)).norm()
-                                      : (at(2) - at(0)).cross(at(3) - at(1)).norm());
+    const double area = 0.5 * AreaVector(x, fe).norm();
     for (int i = 0; i < k; ++i) {
       model_.fe_node_area[fe.node[i]] += area / k;
       model_.fe_node_thickness[fe.node[i]] =
@@ -297,8 +293,6 @@ void Compiler::FeGroups() {
     if (ix_.at(g).node->name != "GROUP_FE") continue;
     FeGroup group;
     group.name = std::string(Trim(ix_.at(g).node->Value("NAME")));
-    group.path = ix_.Path(g);
-    group.loc = ix_.Loc(g);
     ElementIndex fe = ix_.at(g).parent;
     while (fe != kNoElement && ix_.at(fe).node->name != "FE_MODEL") fe = ix_.at(fe).parent;
     std::set<int> parts;
@@ -315,29 +309,25 @@ void Compiler::FeGroups() {
         if (const auto it = part_index_.find(pe); it != part_index_.end()) parts.insert(it->second);
       }
     }
+    // The schema places GROUP_FE inside an FE_MODEL, and every FE_MODEL is compiled.
+    const auto fm_it = fe_model_of_.find(fe);
+    MANIKIN_ASSERT(fm_it != fe_model_of_.end(), ix_.Describe(g) + " is not inside an FE_MODEL");
+    if (fm_it == fe_model_of_.end()) continue;
+    const FeModel& fm = model_.fe_models[fm_it->second.model];
     std::set<int> elements;
-    const FeModel* fm = nullptr;
-    for (const FeModel& m : model_.fe_models) {
-      if (fe != kNoElement && m.path == ix_.Path(fe)) fm = &m;
+    for (int el = fm.first_element; el < fm.first_element + fm.nelements; ++el) {
+      if (parts.count(model_.fe_elements[el].part)) elements.insert(el);
     }
-    if (fm) {
-      for (int el = fm->first_element; el < fm->first_element + fm->nelements; ++el) {
-        if (parts.count(model_.fe_elements[el].part)) elements.insert(el);
+    const std::map<int, int>& ids = fm_it->second.element_of;
+    for (double v : Numbers(ix_, g, "ELEMENT_LIST", 0).value_or(std::vector<double>{})) {
+      const int id = static_cast<int>(v);
+      const auto it = ids.find(id);
+      if (it == ids.end()) {
+        diag_.Error(ix_.Loc(g), ix_.Describe(g) + ": element " + std::to_string(id) +
+                                    " is not an element of " + ix_.Describe(fe));
+        continue;
       }
-      const auto ids = fe_element_of_.find(fe);
-      for (double v : Numbers(ix_, g, "ELEMENT_LIST", 0).value_or(std::vector<double>{})) {
-        const int id = static_cast<int>(v);
-        const auto it =
-            ids == fe_element_of_.end() ? decltype(ids->second.end()){} : ids->second.find(id);
-        if (ids == fe_element_of_.end() || it == ids->second.end()) {
-          diag_.Error(ix_.Loc(g), ix_.Describe(g) + ": element " + std::to_string(id) +
-                                      " is not an element of " + ix_.Describe(fe));
-          continue;
-        }
-        elements.insert(it->second);
-      }
-    } else {
-      diag_.Error(ix_.Loc(g), ix_.Describe(g) + " is not inside an FE_MODEL");
+      elements.insert(it->second);
     }
     std::set<int> nodes;
     for (int el : elements) {

@@ -310,6 +310,34 @@ ContactGeometry QueryPair(const Model& m, ContactCache& c, int p, double time) {
 
 }  // namespace
 
+ContactPointForce CalcContactPointForce(const Contact& ct, const LoadCharacteristic& ch,
+                                        HysteresisState& h, double pen, const Eigen::Vector3d& n,
+                                        const Eigen::Vector3d& v_rel, double area) {
+  const double rate = -v_rel.dot(n);  // > 0 while the penetration grows
+  const CharacteristicLoad l = Evaluate(ch, h, pen, rate);
+  const double amp = ct.damping_amplification ? ct.damping_amplification->Evaluate(pen) : 1.0;
+  ContactPointForce out;
+  out.elastic = area * l.elastic;
+  const double damping = area * (l.damping + ct.damping_coefficient * amp * rate);
+  // A contact pushes and never pulls.
+  out.Fn = std::max(0.0, out.elastic + damping + area * l.friction);
+  const Eigen::Vector3d v_t = v_rel - v_rel.dot(n) * n;
+  const double slip = v_t.norm();
+  out.F = out.Fn * n;
+  double friction_power = 0.0;
+  if (slip > 0.0 && (ct.friction_coefficient > 0.0 || ct.friction_function)) {
+    const double mu =
+        ct.friction_function ? ct.friction_function->Evaluate(slip) : ct.friction_coefficient;
+    const double Ft = mu * out.Fn * std::tanh(slip / kFrictionVelocity);
+    out.F -= Ft * (v_t / slip);
+    friction_power = -Ft * slip;
+  }
+  // What the normal force carries beyond the elastic load is dissipated: the damping, or,
+  // where a contact that never pulls cuts the force off, the elastic load it cut.
+  out.dissipation = friction_power - (out.Fn - out.elastic) * rate;
+  return out;
+}
+
 Eigen::Vector3d CalcPointVelocity(const Kinematics& kin, LinkIndex link,
                                   const Eigen::Vector3d& p_W) {
   if (link == kWorld) return Eigen::Vector3d::Zero();
@@ -386,30 +414,12 @@ void CalcContactLoads(const Model& m, const State& s, const Kinematics& kin, Ele
     const Eigen::Vector3d& n = g.normal;  // from A towards B: the force on B
     const Eigen::Vector3d v_rel = CalcPointVelocity(kin, sb.frame.link, g.point) -
                                   CalcPointVelocity(kin, sa.frame.link, g.point);
-    const double rate = -v_rel.dot(n);
-    HysteresisState h = loads.hysteresis[cp.hysteresis];
-    const CharacteristicLoad l = Evaluate(m.characteristics[cp.characteristic], h, pen, rate);
-    loads.hysteresis[cp.hysteresis] = h;
-    const double amp = ct.damping_amplification ? ct.damping_amplification->Evaluate(pen) : 1.0;
-    const double damping = l.damping + ct.damping_coefficient * amp * rate;
-    // A contact pushes and never pulls.
-    const double Fn = std::max(0.0, l.elastic + damping + l.friction);
-    const Eigen::Vector3d v_t = v_rel - v_rel.dot(n) * n;
-    const double slip = v_t.norm();
-    Eigen::Vector3d F_B = Fn * n;
-    double friction_power = 0.0;
-    if (slip > 0.0 && (ct.friction_coefficient > 0.0 || ct.friction_function)) {
-      const double mu =
-          ct.friction_function ? ct.friction_function->Evaluate(slip) : ct.friction_coefficient;
-      const double Ft = mu * Fn * std::tanh(slip / kFrictionVelocity);
-      F_B -= Ft * (v_t / slip);
-      friction_power = -Ft * slip;
-    }
+    const ContactPointForce cf = CalcContactPointForce(
+        ct, m.characteristics[cp.characteristic], loads.hysteresis[cp.hysteresis], pen, n, v_rel);
+    const Eigen::Vector3d& F_B = cf.F;
     ApplyForce(kin, sb.frame.link, g.point, F_B, loads.f_ext);
     ApplyForce(kin, sa.frame.link, g.point, -F_B, loads.f_ext);
-    // What the normal force carries beyond the elastic load is dissipated: the damping, or,
-    // where a contact that never pulls cuts the force off, the elastic load it cut.
-    loads.dissipation_power += friction_power - (Fn - l.elastic) * rate;
+    loads.dissipation_power += cf.dissipation;
     loads.contact_pair_power[p] = F_B.dot(v_rel);
     cache.powered.push_back(p);
     ++loads.active_pairs;

@@ -3,23 +3,22 @@
 #include <algorithm>
 #include <cmath>
 
+#include "manikin/core/assert.h"
 #include "manikin/sim/forces.h"
 
 namespace manikin::sim {
 
 namespace {
 
-// As for MB contacts (contacts.cc): the slip speed over which friction turns.
-constexpr double kFrictionVelocity = 1e-2;  // [m/s]
-
 // The penetration of a node at x (its shell's half-thickness included) into the surface,
-// and the outward normal of the surface there; false when the node is apart.
-bool NodePenetration(const Surface& sf, const PlacedSurface& ps, double boundary_width,
-                     const Eigen::Vector3d& x, double half_thickness, double& pen,
-                     Eigen::Vector3d& normal) {
+// and the outward normal of the surface there; false when the node is apart. `n_plane` is
+// a plane's outward normal, computed once for the pair.
+bool NodePenetration(const Surface& sf, const PlacedSurface& ps, const Eigen::Vector3d& n_plane,
+                     double boundary_width, const Eigen::Vector3d& x, double half_thickness,
+                     double& pen, Eigen::Vector3d& normal) {
   if (sf.kind == SurfaceKind::kPlane) {
     const FinitePlane& pl = ps.plane;
-    normal = CalcPlaneNormal(pl);
+    normal = n_plane;
     const double height = normal.dot(x - pl.p1);  // above the plane, on its free side
     pen = half_thickness - height;
     if (!(pen > 0.0)) return false;
@@ -64,7 +63,8 @@ bool BoxNear(const FeNodeBox& b, const SurfaceBound& s, double reach) {
 
 // One node of pair p (the k-th of its group) against the placed surface: its loads.
 void NodeLoads(const Model& m, const Kinematics& kin, const FeContactPair& p,
-               const PlacedSurface& ps, int k, ElementLoads& loads) {
+               const PlacedSurface& ps, const Eigen::Vector3d& n_plane, int k,
+               ElementLoads& loads) {
   const Contact& ct = m.contacts[p.contact];
   const Surface& sf = m.surfaces[p.surface];
   const int nd = m.fe_groups[p.group].nodes[k];
@@ -76,35 +76,21 @@ void NodeLoads(const Model& m, const Kinematics& kin, const FeContactPair& p,
   }
   double pen = 0.0;
   Eigen::Vector3d n;
-  if (!NodePenetration(sf, ps, ct.boundary_width, x, 0.5 * m.fe_node_thickness[nd], pen, n)) return;
-  // The node's velocity relative to the surface's body, at the node.
+  if (!NodePenetration(sf, ps, n_plane, ct.boundary_width, x, 0.5 * m.fe_node_thickness[nd], pen,
+                       n))
+    return;
+  // The node's velocity relative to the surface's body, at the node; the node is side B.
   const Eigen::Vector3d v_rel =
       CalcPointVelocity(kin, node.link, x) - CalcPointVelocity(kin, sf.frame.link, x);
-  const double rate = -v_rel.dot(n);  // > 0 while the node goes deeper
-  HysteresisState& h = loads.hysteresis[p.first_hysteresis + k];
-  const CharacteristicLoad l = Evaluate(m.characteristics[p.characteristic], h, pen, rate);
   // STRESS: the characteristic's loads are stresses over the node's area.
-  const double area = p.stress ? m.fe_node_area[nd] : 1.0;
-  const double amp = ct.damping_amplification ? ct.damping_amplification->Evaluate(pen) : 1.0;
-  const double elastic = area * l.elastic;
-  const double damping = area * (l.damping + ct.damping_coefficient * amp * rate);
-  const double Fn = std::max(0.0, elastic + damping + area * l.friction);
-  const Eigen::Vector3d v_t = v_rel - v_rel.dot(n) * n;
-  const double slip = v_t.norm();
-  Eigen::Vector3d F = Fn * n;  // on the node, out of the surface
-  double friction_power = 0.0;
-  if (slip > 0.0 && (ct.friction_coefficient > 0.0 || ct.friction_function)) {
-    const double mu =
-        ct.friction_function ? ct.friction_function->Evaluate(slip) : ct.friction_coefficient;
-    const double Ft = mu * Fn * std::tanh(slip / kFrictionVelocity);
-    F -= Ft * (v_t / slip);
-    friction_power = -Ft * slip;
-  }
-  ApplyForce(kin, node.link, x, F, loads.f_ext);
-  ApplyForce(kin, sf.frame.link, x, -F, loads.f_ext);
-  loads.dissipation_power += friction_power - (Fn - elastic) * rate;
+  const ContactPointForce cf = CalcContactPointForce(ct, m.characteristics[p.characteristic],
+                                                     loads.hysteresis[p.first_hysteresis + k], pen,
+                                                     n, v_rel, p.stress ? m.fe_node_area[nd] : 1.0);
+  ApplyForce(kin, node.link, x, cf.F, loads.f_ext);
+  ApplyForce(kin, sf.frame.link, x, -cf.F, loads.f_ext);
+  loads.dissipation_power += cf.dissipation;
   // The force on the slave side.
-  loads.contact_force[p.contact] += p.surface_is_master ? F : Eigen::Vector3d(-F);
+  loads.contact_force[p.contact] += p.surface_is_master ? cf.F : Eigen::Vector3d(-cf.F);
   loads.contact_penetration[p.contact] = std::max(loads.contact_penetration[p.contact], pen);
   ++loads.active_fe_nodes;
 }
@@ -143,8 +129,10 @@ void CalcFeContactLoads(const Model& m, const State& /*s*/, const Kinematics& ki
         if (!BoxNear(box, b, g.max_half_thickness)) continue;
         if (box.count > 0) {
           for (int k = box.first; k < box.first + box.count; ++k)
-            NodeLoads(m, kin, p, ps, k, loads);
-        } else if (top + 2 <= 64) {
+            NodeLoads(m, kin, p, ps, n_W, k, loads);
+        } else {
+          // A median-split tree is at most log2(nodes) + 1 deep; the stack holds one more.
+          MANIKIN_ASSERT(top + 2 <= 64, "CalcFeContactLoads: a node tree deeper than 62");
           stack[top++] = box.first;
           stack[top++] = box.first + 1;
         }

@@ -53,6 +53,9 @@ struct Node {
   Node* FirstElement();
   // The concatenated text and CDATA children.
   std::string Text() const;
+  // The non-blank text children concatenated (a table's CDATA rows), with in `line` the
+  // line of the first of them (left as it is when there is none).
+  std::string ContentText(int& line) const;
 };
 
 struct Document {

@@ -147,15 +147,12 @@ struct FeElement {
 };
 
 struct FePart {
-  std::string name, path;
-  SourceLoc loc;
   double thickness = 0.0;  // [m] PROPERTY.SHELL THICK: the contact surface lies at half of it
 };
 
 // FE_MODEL: its nodes and elements are the ranges [first, first + n) of the model's tables.
 struct FeModel {
-  std::string name, path;
-  SourceLoc loc;
+  std::string path;  // e.g. /S/Skin_fem, the node set's name in the kinematics file
   int first_node = 0, nnodes = 0;
   int first_element = 0, nelements = 0;
 };
@@ -177,8 +174,7 @@ struct FeSection {
 // GROUP_FE: elements (by PART_LIST or ELEMENT_LIST) and the nodes they hold, ordered by
 // section (the link that carries them) and, within one, by the leaves of its box tree.
 struct FeGroup {
-  std::string name, path;
-  SourceLoc loc;
+  std::string name;           // for reports
   std::vector<int> elements;  // Model::fe_elements
   std::vector<int> nodes;     // Model::fe_nodes
   std::vector<FeSection> sections;

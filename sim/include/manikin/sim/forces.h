@@ -190,6 +190,22 @@ struct PairDistance {
 // the start of a run, not for the step.
 std::vector<PairDistance> CalcContactPairDistances(const Model& model, const Kinematics& kin);
 
+// The force law of one contact point (docs/theory/contacts.md, "Contact force"), for MB
+// pairs and FE nodes alike: at penetration `pen` [m] along the unit normal n (the force on
+// side B pushes along n) with the velocity v_rel = v_B - v_A there, the characteristic ch
+// through its hysteresis state h (updated), the contact's DAMP_COEF and DAMP_AMP_FUNC, and
+// Coulomb friction regularised over 10 mm/s. `area` scales the characteristic's loads and
+// the damping: 1 for a force characteristic, a node's area for a STRESS one.
+struct ContactPointForce {
+  Eigen::Vector3d F = Eigen::Vector3d::Zero();  // [N] on side B, reference axes
+  double Fn = 0.0;                              // [N] normal part (>= 0)
+  double elastic = 0.0;                         // [N] elastic part of the normal load
+  double dissipation = 0.0;                     // [W] damping and friction power (<= 0)
+};
+ContactPointForce CalcContactPointForce(const Contact& ct, const LoadCharacteristic& ch,
+                                        HysteresisState& h, double pen, const Eigen::Vector3d& n,
+                                        const Eigen::Vector3d& v_rel, double area = 1.0);
+
 // A surface in the reference space at the link poses of `kin`.
 PlacedSurface PlaceSurface(const Kinematics& kin, const Surface& s);
 

@@ -121,11 +121,9 @@ struct Model {
   // ---- Facet surfaces (FE_MODEL): nodes carried by bodies, shell elements, groups.
   std::vector<FeModel> fe_models;
   std::vector<FeNode> fe_nodes;
-  std::vector<int> fe_node_id;            // (nnode) the deck's node ID, for reports
   std::vector<double> fe_node_area;       // [m^2] (nnode) its share of its elements' areas
   std::vector<double> fe_node_thickness;  // [m] (nnode) the thickest shell it is a node of
   std::vector<FeElement> fe_elements;
-  std::vector<int> fe_element_id;  // (nelement) the deck's element ID
   std::vector<FePart> fe_parts;
   std::vector<FeGroup> fe_groups;
   std::vector<FeContactPair> fe_contact_pairs;
