@@ -382,22 +382,24 @@ bool Compiler::FeContactPairs(ElementIndex e, ElementIndex fc, const std::string
   // surface's CHAR, the CONTACT_CHAR of the group's material (one for the whole group), or
   // the USER_CHAR.
   auto group_char = [&](int g) -> ElementIndex {
-    ElementIndex found = kNoElement;
+    ElementIndex found = kNoElement, found_part = kNoElement;
     for (int el : model_.fe_groups[g].elements) {
       const ElementIndex pe = fe_part_element_[model_.fe_elements[el].part];
       const ElementIndex mat = Ref(ix_, pe, "MATERIAL", kRefMaterial);
       const ElementIndex c =
           mat == kNoElement ? kNoElement : Ref(ix_, mat, "CONTACT_CHAR", kRefCharContact);
       if (c == kNoElement || (found != kNoElement && c != found)) {
+        const std::string why =
+            c == kNoElement
+                ? ", whose " + ix_.Describe(pe) + " has a material without CONTACT_CHAR"
+                : ": " + ix_.Describe(found_part) + " has " + ix_.Describe(found) + " and " +
+                      ix_.Describe(pe) + " " + ix_.Describe(c) + " (one group takes one)";
         diag_.Error(ix_.Loc(e), ix_.Describe(e) + ": CONTACT_TYPE=\"" + type + "\" takes the " +
                                     "CONTACT_CHAR of the material of GROUP_FE '" +
-                                    model_.fe_groups[g].name + "', whose " + ix_.Describe(pe) +
-                                    (c == kNoElement ? " has a material without CONTACT_CHAR"
-                                                     : " has another one than the group's first "
-                                                       "part"));
+                                    model_.fe_groups[g].name + "'" + why);
         return kNoElement;
       }
-      found = c;
+      if (found == kNoElement) found = c, found_part = pe;
     }
     return found;
   };
@@ -452,7 +454,9 @@ bool Compiler::FeContactPairs(ElementIndex e, ElementIndex fc, const std::string
   }
   if (skipped) {
     diag_.Warning(ix_.Loc(e), ix_.Describe(e) + ": " + std::to_string(skipped) +
-                                  " pairs of a cylinder with FE nodes are not evaluated");
+                                  (skipped == 1 ? " pair of a cylinder with FE nodes is"
+                                                : " pairs of a cylinder with FE nodes are") +
+                                  " not evaluated");
   }
   return ok;
 }

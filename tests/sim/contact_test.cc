@@ -16,27 +16,11 @@ namespace manikin::sim {
 namespace {
 
 using testing::CompileText;
+using testing::LinearFunction;
 using testing::Lines;
-
-std::string Linear(const std::string& name, double slope) {
-  return "<FUNCTION.XY NAME=\"" + name +
-         "\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 0\n1 " + std::to_string(slope) +
-         "\n]]></TABLE></FUNCTION.XY>\n";
-}
+using testing::Settle;
 
 const std::string kGravity = testing::GravityElements();
-
-// Runs to `end` and returns the last evaluation.
-Data Settle(const Model& m, State& s, double end) {
-  Data d;
-  while (s.time < end) {
-    const std::string err = Step(m, s, d);
-    EXPECT_EQ(err, "");
-    if (!err.empty()) break;
-  }
-  CalcDynamics(m, s, d);
-  return d;
-}
 
 TEST(ContactTest, EllipsoidOnPlaneSettlesAtWeightOverStiffness) {
   const double mass = 2.0, k = 1e5, g = 9.81;
@@ -51,7 +35,8 @@ TEST(ContactTest, EllipsoidOnPlaneSettlesAtWeightOverStiffness) {
 <INITIAL.JOINT_POS JOINT="Ball_jnt" D1="0.2" D2="-0.1" D3="0.12"/>
 <SURFACE.ELLIPSOID NAME="Ball_ell" SEMI_AXIS="0.1 0.1 0.1" CHAR="Soft"><CRDSYS_OBJECT_1.MB BODY="Ball"/></SURFACE.ELLIPSOID>
 <CHARACTERISTIC.CONTACT NAME="Soft" LOAD_FUNC="k_fun"/>
-)" + Linear("k_fun", k) + R"(</SYSTEM.MODEL>
+)" + LinearFunction("k_fun", k) +
+                             R"(</SYSTEM.MODEL>
 <CONTACT.MB_MB NAME="Ball_Floor" MASTER_SURFACE="/S/Ball_ell" SLAVE_SURFACE="/Ground/Floor_pln" DAMP_COEF="300" FRIC_COEF="0.5">
   <CONTACT_FORCE.CHAR CONTACT_TYPE="MASTER"/>
 </CONTACT.MB_MB>
@@ -83,7 +68,8 @@ TEST(ContactTest, StiffContactIsWarnedAbout) {
 <JOINT.FREE NAME="Ball_jnt"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="Ball"/></JOINT.FREE>
 <SURFACE.ELLIPSOID NAME="Ball_ell" SEMI_AXIS="0.1 0.1 0.1" CHAR="Hard"><CRDSYS_OBJECT_1.MB BODY="Ball"/></SURFACE.ELLIPSOID>
 <CHARACTERISTIC.CONTACT NAME="Hard" LOAD_FUNC="k_fun"/>
-)" + Linear("k_fun", 1e8) + R"(</SYSTEM.MODEL>
+)" + LinearFunction("k_fun", 1e8) +
+                             R"(</SYSTEM.MODEL>
 <CONTACT.MB_MB NAME="Ball_Floor" MASTER_SURFACE="/S/Ball_ell" SLAVE_SURFACE="/Ground/Floor_pln">
   <CONTACT_FORCE.CHAR CONTACT_TYPE="MASTER"/>
 </CONTACT.MB_MB>
@@ -108,7 +94,8 @@ TEST(ContactTest, CombinedCharacteristicsActInSeries) {
 <JOINT.BRAC NAME="Base_jnt"><CRDSYS_OBJECT_1.REF/><CRDSYS_OBJECT_2.MB BODY="Base"/></JOINT.BRAC>
 <SURFACE.ELLIPSOID NAME="Base_ell" SEMI_AXIS="0.3 0.2 0.1" DEGREE="4" CHAR="C2"><CRDSYS_OBJECT_1.MB BODY="Base"/></SURFACE.ELLIPSOID>
 <CHARACTERISTIC.CONTACT NAME="C2" LOAD_FUNC="k2"/>
-)" + Linear("k2", k2) + R"(</SYSTEM.MODEL>
+)" + LinearFunction("k2", k2) +
+                             R"(</SYSTEM.MODEL>
 <SYSTEM.MODEL NAME="S">
 <BODY.RIGID NAME="Ball" MASS="1.5" INERTIA="0.01 0.01 0.01 0 0 0"/>
 <JOINT.TRAN NAME="Drop_jnt"><CRDSYS_OBJECT_1.REF ORIENT="Up"/><CRDSYS_OBJECT_2.MB BODY="Ball"/></JOINT.TRAN>
@@ -116,7 +103,8 @@ TEST(ContactTest, CombinedCharacteristicsActInSeries) {
 <INITIAL.JOINT_POS JOINT="Drop_jnt" D1="0.16"/>
 <SURFACE.ELLIPSOID NAME="Ball_ell" SEMI_AXIS="0.06 0.06 0.06" CHAR="C1"><CRDSYS_OBJECT_1.MB BODY="Ball"/></SURFACE.ELLIPSOID>
 <CHARACTERISTIC.CONTACT NAME="C1" LOAD_FUNC="k1"/>
-)" + Linear("k1", k1) + R"(</SYSTEM.MODEL>
+)" + LinearFunction("k1", k1) +
+                             R"(</SYSTEM.MODEL>
 <CONTACT.MB_MB NAME="Ball_Base" MASTER_SURFACE="/Ground/Base_ell" SLAVE_SURFACE="/S/Ball_ell" DAMP_COEF="150">
   <CONTACT_FORCE.CHAR CONTACT_TYPE="COMBINED"/>
 </CONTACT.MB_MB>
@@ -146,7 +134,8 @@ TEST(ContactTest, FrictionStopsASlidingBody) {
 <INITIAL.JOINT_VEL JOINT="Puck_jnt" V1="1"/>
 <SURFACE.ELLIPSOID NAME="Puck_ell" SEMI_AXIS="0.05 0.05 0.05" CHAR="Soft"><CRDSYS_OBJECT_1.MB BODY="Puck"/></SURFACE.ELLIPSOID>
 <CHARACTERISTIC.CONTACT NAME="Soft" LOAD_FUNC="k_fun"/>
-)" + Linear("k_fun", 1e5) + R"(</SYSTEM.MODEL>
+)" + LinearFunction("k_fun", 1e5) +
+                             R"(</SYSTEM.MODEL>
 <CONTACT.MB_MB NAME="Puck_Floor" MASTER_SURFACE="/S/Puck_ell" SLAVE_SURFACE="/Ground/Floor_pln" DAMP_COEF="300" FRIC_COEF="0.4">
   <CONTACT_FORCE.CHAR CONTACT_TYPE="MASTER"/>
 </CONTACT.MB_MB>
@@ -175,7 +164,7 @@ std::string OverlapDeck(const std::string& ball_char) {
          ball_char + R"(><CRDSYS_OBJECT_1.MB BODY="Big"/></SURFACE.ELLIPSOID>
 <SURFACE.ELLIPSOID NAME="Small_ell" SEMI_AXIS="0.05 0.05 0.05"><CRDSYS_OBJECT_1.MB BODY="Small"/></SURFACE.ELLIPSOID>
 <CHARACTERISTIC.CONTACT NAME="Soft" LOAD_FUNC="k_fun"/>
-)" + Linear("k_fun", 1e4) +
+)" + LinearFunction("k_fun", 1e4) +
          R"(</SYSTEM.MODEL>
 <CONTACT.MB_MB NAME="Overlap" MASTER_SURFACE="/S/Big_ell" SLAVE_SURFACE="/S/Small_ell">
   <CONTACT_FORCE.CHAR CONTACT_TYPE="MASTER"/>
@@ -285,7 +274,8 @@ TEST(ContactTest, ContactOutputSumsAndTurnsIntoBodyAxes) {
 </SYSTEM.REF_SPACE>
 <SYSTEM.MODEL NAME="S">
 )" + balls + R"(<CHARACTERISTIC.CONTACT NAME="Soft" LOAD_FUNC="k_fun"/>
-)" + Linear("k_fun", 1e5) + R"(</SYSTEM.MODEL>
+)" + LinearFunction("k_fun", 1e5) +
+                             R"(</SYSTEM.MODEL>
 )" + contacts + R"(<OUTPUT_CONTACT NAME="Each" CONTACT_LIST="C1 C2"/>
 <OUTPUT_CONTACT NAME="Sum" CONTACT_LIST="C1 C2" SUM="ON"/>
 <OUTPUT_CONTACT NAME="Turned" CONTACT_LIST="C1" CRDSYS="BODY" BODY="/S/Ball1"/>
@@ -342,7 +332,8 @@ TEST(ContactTest, PairDistancesMatchClosedForms) {
 <SURFACE.ELLIPSOID NAME="Rod_ell" SEMI_AXIS="0.2 0.05 0.05" CHAR="Soft"><CRDSYS_OBJECT_1.MB BODY="Rod"/></SURFACE.ELLIPSOID>
 <SURFACE.ELLIPSOID NAME="Ball_ell" SEMI_AXIS="0.05 0.05 0.05" CHAR="Soft"><CRDSYS_OBJECT_1.MB BODY="Ball"/></SURFACE.ELLIPSOID>
 <CHARACTERISTIC.CONTACT NAME="Soft" LOAD_FUNC="k_fun"/>
-)" + Linear("k_fun", 1e4) + R"(</SYSTEM.MODEL>
+)" + LinearFunction("k_fun", 1e4) +
+                             R"(</SYSTEM.MODEL>
 <CONTACT.MB_MB NAME="Flat_Floor" MASTER_SURFACE="/S/Flat_ell" SLAVE_SURFACE="/Ground/Floor_pln"><CONTACT_FORCE.CHAR CONTACT_TYPE="MASTER"/></CONTACT.MB_MB>
 <CONTACT.MB_MB NAME="Rod_Ball" MASTER_SURFACE="/S/Rod_ell" SLAVE_SURFACE="/S/Ball_ell"><CONTACT_FORCE.CHAR CONTACT_TYPE="MASTER"/></CONTACT.MB_MB>
 <CONTACT.MB_MB NAME="Ball_Pane" MASTER_SURFACE="/S/Ball_ell" SLAVE_SURFACE="/Ground/Pane_pln"><CONTACT_FORCE.CHAR CONTACT_TYPE="MASTER"/></CONTACT.MB_MB>
@@ -468,7 +459,7 @@ std::string FlyingBallDeck() {
 <SURFACE.ELLIPSOID NAME="Big_ell" SEMI_AXIS="0.1 0.1 0.1" CHAR="Soft"><CRDSYS_OBJECT_1.MB BODY="Big"/></SURFACE.ELLIPSOID>
 <SURFACE.ELLIPSOID NAME="Small_ell" SEMI_AXIS="0.05 0.04 0.03" CHAR="Soft"><CRDSYS_OBJECT_1.MB BODY="Small"/></SURFACE.ELLIPSOID>
 <CHARACTERISTIC.CONTACT NAME="Soft" LOAD_FUNC="k_fun"/>
-)" + Linear("k_fun", 1e6) +
+)" + LinearFunction("k_fun", 1e6) +
          R"(</SYSTEM.MODEL>
 <CONTACT.MB_MB NAME="Hit" MASTER_SURFACE="/S/Big_ell" SLAVE_SURFACE="/S/Small_ell">
   <CONTACT_FORCE.CHAR CONTACT_TYPE="MASTER"/>

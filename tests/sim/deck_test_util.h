@@ -1,13 +1,17 @@
 #pragma once
 // Decks written inline in solver tests: read, check, index and compile one text.
 
+#include <gtest/gtest.h>
+
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "manikin/core/check.h"
 #include "manikin/core/deck_reader.h"
 #include "manikin/sim/compile.h"
+#include "manikin/sim/step.h"
 
 namespace manikin::sim::testing {
 
@@ -32,6 +36,27 @@ inline std::string Lines(const Diagnostics& d) {
   std::string s;
   for (const Diagnostic& x : d.items()) s += FormatDiagnostic(x) + "\n";
   return s;
+}
+
+// A FUNCTION.XY through (0, 0) and (1, slope), the slope written to round-trip precision.
+inline std::string LinearFunction(const std::string& name, double slope) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "<FUNCTION.XY NAME=\"" << name << "\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 0\n1 "
+    << slope << "\n]]></TABLE></FUNCTION.XY>\n";
+  return o.str();
+}
+
+// Steps `s` to `end` and returns the evaluation there (a failing step fails the test).
+inline Data Settle(const Model& m, State& s, double end) {
+  Data d;
+  while (s.time < end) {
+    const std::string err = Step(m, s, d);
+    EXPECT_EQ(err, "");
+    if (!err.empty()) break;
+  }
+  CalcDynamics(m, s, d);
+  return d;
 }
 
 // Top-level elements for gravity along -z on every system: a constant table and the

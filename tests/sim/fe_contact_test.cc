@@ -26,6 +26,7 @@ namespace {
 
 using testing::CompileText;
 using testing::Lines;
+using testing::Settle;
 
 // A square facet mesh of side `side` [m] in the plane z = z0 (design coordinates), n x n
 // quadrilaterals, as an FE_MODEL supported on `body`, with a STRESS (or FORCE) contact
@@ -59,14 +60,6 @@ std::string SquareMesh(const std::string& body, double side, int n, double z0, d
   return o.str();
 }
 
-std::string LinearFunction(const std::string& name, double slope) {
-  std::ostringstream o;
-  o.precision(17);
-  o << "<FUNCTION.XY NAME=\"" << name << "\"><TABLE TYPE=\"XY_PAIR\"><![CDATA[\n| XI YI |\n0 0\n1 "
-    << slope << "\n]]></TABLE></FUNCTION.XY>\n";
-  return o.str();
-}
-
 // A box of mass `mass` on a free joint at height z_start, its bottom a facet square of side
 // 0.2 m (10 x 10 quads, 2 mm shells, 5 cm below the body origin) with a linear stress
 // characteristic k [Pa/m], against `floor` (a plane or a large sphere) with contact damping.
@@ -83,7 +76,7 @@ std::string BoxDeck(double mass, double k, double z_start, const std::string& fl
     << SquareMesh("Box_bod", 0.2, 10, -0.05, 0.002) << floor
     << "<CHARACTERISTIC.CONTACT NAME=\"Skin_chr\" CONTACT_MODEL=\"" << model
     << "\" LOAD_FUNC=\"Skin_fun\"/>\n"
-    << LinearFunction("Skin_fun", k)
+    << testing::LinearFunction("Skin_fun", k)
     << "<CONTACT.MB_FE NAME=\"Floor_cnt\" MASTER_SURFACE=\"Floor_srf\" "
        "SLAVE_SURFACE=\"/S/Skin_fem/Skin_gfe\" "
        "DAMP_COEF=\""
@@ -97,16 +90,18 @@ const std::string kFloorPlane =
     "<SURFACE.PLANE NAME=\"Floor_srf\" POINT_1=\"-1 -1 0\" POINT_2=\"1 -1 0\" POINT_3=\"-1 1 "
     "0\"/>\n";
 
-// Runs the model to `end`, returning the last evaluation.
-Data RunTo(const Model& m, State& s, double end) {
-  Data d;
-  while (s.time < end - 1e-12) {
-    const std::string err = Step(m, s, d);
-    EXPECT_EQ(err, "");
-    if (!err.empty()) break;
-  }
-  CalcDynamics(m, s, d);
-  return d;
+// Runs `m` to `end` through RunSimulation into a fresh folder of the temporary directory
+// and returns its path ("" with a test failure when the run does not complete).
+std::string RunInScratchDir(const Model& m, const std::string& name, double end) {
+  const std::string dir = (std::filesystem::temp_directory_path() / name).string();
+  std::filesystem::remove_all(dir);
+  RunOptions opt;
+  opt.run_dir = dir;
+  opt.end_time = end;
+  std::ostringstream log;
+  const bool completed = RunSimulation(m, opt, log).completed;
+  EXPECT_TRUE(completed) << log.str();
+  return completed ? dir : std::string();
 }
 
 TEST(FacetTest, MeshCompilesWithNodeAreasSummingToItsArea) {
@@ -144,7 +139,7 @@ TEST(FacetTest, BoxRestsOnPlaneAtWeightOverStiffnessTimesArea) {
   const auto c = CompileText(BoxDeck(mass, k, 0.051, kFloorPlane));
   ASSERT_TRUE(c.model) << Lines(c.diag);
   State s = MakeInitialState(*c.model);
-  const Data d = RunTo(*c.model, s, 0.3);
+  const Data d = Settle(*c.model, s, 0.3);
   const double want = mass * g / (k * A);  // 0.245 mm
   EXPECT_NEAR(d.loads.contact_penetration[0], want, 0.005 * want);
   EXPECT_EQ(d.loads.active_fe_nodes, 121);
@@ -162,7 +157,7 @@ TEST(FacetTest, ForceModelLoadsEachNode) {
   const auto c = CompileText(BoxDeck(mass, k, 0.051, kFloorPlane, "FORCE", "200"));
   ASSERT_TRUE(c.model) << Lines(c.diag);
   State s = MakeInitialState(*c.model);
-  const Data d = RunTo(*c.model, s, 0.3);
+  const Data d = Settle(*c.model, s, 0.3);
   const double want = mass * g / (121 * k);
   EXPECT_NEAR(d.loads.contact_penetration[0], want, 0.005 * want);
 }
@@ -181,7 +176,7 @@ TEST(FacetTest, BoxRestsOnLargeSphere) {
   const auto c = CompileText(BoxDeck(mass, k, 0.051, sphere));
   ASSERT_TRUE(c.model) << Lines(c.diag);
   State s = MakeInitialState(*c.model);
-  const Data d = RunTo(*c.model, s, 0.3);
+  const Data d = Settle(*c.model, s, 0.3);
   // Equilibrium: sum over touching nodes of k (pen0 - r_i^2 / (2 R)) A_i = m g, solved for
   // the central penetration pen0 on the mesh's nodes.
   const Model& m = *c.model;
@@ -214,7 +209,7 @@ TEST(FacetTest, EnergyBalanceOfADroppedBox) {
   Data d;
   CalcDynamics(m, s, d);
   const Energy e0 = CalcEnergy(m, d);
-  d = RunTo(m, s, 0.4);
+  d = Settle(m, s, 0.4);
   const Energy e1 = CalcEnergy(m, d);
   const double change = (e1.kinetic + e1.potential) - (e0.kinetic + e0.potential);
   const double scale = mass * 9.81 * 0.05;  // the drop's energy, 4.9 J
@@ -292,14 +287,8 @@ TEST(FacetTest, KinematicsFileHoldsTheFacetNodes) {
   const std::optional<Model> m = CompileDeckFile(
       std::string(MANIKIN_SOURCE_DIR) + "/tests/data/facets/box_on_plane.xml", {}, diag);
   ASSERT_TRUE(m);
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / "manikin_facet_kin_test").string();
-  std::filesystem::remove_all(dir);
-  RunOptions opt;
-  opt.run_dir = dir;
-  opt.end_time = 0.005;
-  std::ostringstream log;
-  ASSERT_TRUE(RunSimulation(*m, opt, log).completed) << log.str();
+  const std::string dir = RunInScratchDir(*m, "manikin_facet_kin_test", 0.005);
+  ASSERT_FALSE(dir.empty());
   const ReadResult<KinematicsFile> k = ReadKinematicsFile(dir + "/box_on_plane.kin.h5");
   ASSERT_TRUE(k.ok()) << k.error();
   ASSERT_EQ(k.value->geometry.node_sets.size(), 1u);
@@ -329,14 +318,8 @@ TEST(FacetTest, ContactOutputOfAFacetContact) {
                "CONTACT_OUTPUT_LIST=\"ALL\"/></CONTROL_OUTPUT>");
   const auto c = CompileText(deck, "box_out.xml");
   ASSERT_TRUE(c.model) << Lines(c.diag);
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / "manikin_facet_output_test").string();
-  std::filesystem::remove_all(dir);
-  RunOptions opt;
-  opt.run_dir = dir;
-  opt.end_time = 0.2;
-  std::ostringstream log;
-  ASSERT_TRUE(RunSimulation(*c.model, opt, log).completed) << log.str();
+  const std::string dir = RunInScratchDir(*c.model, "manikin_facet_output_test", 0.2);
+  ASSERT_FALSE(dir.empty());
   std::ifstream csv(dir + "/box_out.cntfrc.csv");
   std::string line, last;
   while (std::getline(csv, line)) last = line;
@@ -438,6 +421,81 @@ TEST(FacetTest, BadMeshesAreRefusedWithTheirLines) {
   EXPECT_NE(lines.find("deck.xml:130: error: FE_MODEL 'Skin_fem': node 121 has no SUPPORT"),
             std::string::npos)
       << lines;
+}
+
+// The other refusals of a mesh: an element in a part the model has no PART ID for, an
+// element ID given twice, a SUPPORT and a GROUP_FE naming what the model does not have, a
+// deformable material.
+TEST(FacetTest, MoreBadMeshesAreRefusedWithTheirLines) {
+  std::string bad = BoxDeck(10, 1e7, 0.1, kFloorPlane);
+  bad.replace(bad.find("]]></ELEMENT.QUAD4>"), 0, "101 7 1 2 13 12\n2 1 1 2 13 12\n");
+  bad.replace(bad.find("<GROUP_FE"), 0,
+              "<SUPPORT NAME=\"Bad_sup\" BODY=\"Box_bod\" NODE_LIST=\"999\"/>\n"
+              "<GROUP_FE NAME=\"Ids_gfe\" ELEMENT_LIST=\"1 555\"/>\n"
+              "<PART ID=\"2\" NAME=\"Soft_prt\" MATERIAL=\"Soft_mat\" PROPERTY=\"Skin_prp\"/>\n"
+              "<MATERIAL.ISOLIN NAME=\"Soft_mat\" DENSITY=\"1000\" YOUNGS_MODULUS=\"1e6\" "
+              "POISSON_RATIO=\"0.3\"/>\n");
+  const auto c = CompileText(bad);
+  EXPECT_FALSE(c.model);
+  EXPECT_EQ(
+      Lines(c.diag),
+      "deck.xml:234: error: FE_MODEL 'Skin_fem': element 101 is in part 7, which the FE model "
+      "has no PART with that ID for\n"
+      "deck.xml:235: error: FE_MODEL 'Skin_fem': element 2 is defined twice\n"
+      "deck.xml:241: error: SUPPORT 'Bad_sup': node 999 is not a node of FE_MODEL "
+      "'Skin_fem'\n"
+      "deck.xml:242: error: GROUP_FE 'Ids_gfe': element 555 is not an element of FE_MODEL "
+      "'Skin_fem'\n"
+      "deck.xml:243: error: PART 'Soft_prt': MATERIAL.ISOLIN 'Soft_mat' is a deformable "
+      "material; facet surfaces are contact shells of MATERIAL.NULL (deformable FE parts "
+      "are not simulated yet)\n");
+}
+
+// The refusals of an MB_FE contact's characteristics, and the pairs it leaves out.
+TEST(FacetTest, FacetContactCharacteristicsAreRefusedWithTheirLines) {
+  // MASTER on a plane without CHAR.
+  std::string deck = BoxDeck(10, 1e7, 0.1, kFloorPlane);
+  deck.replace(deck.find("CONTACT_TYPE=\"SLAVE\""), 20, "CONTACT_TYPE=\"MASTER\"");
+  EXPECT_EQ(
+      Lines(CompileText(deck).diag),
+      "deck.xml:248: error: CONTACT.MB_FE 'Floor_cnt': CONTACT_TYPE=\"MASTER\" needs the CHAR "
+      "of SURFACE.PLANE 'Floor_srf'\n");
+  // SLAVE on a group whose material has no CONTACT_CHAR.
+  deck = BoxDeck(10, 1e7, 0.1, kFloorPlane);
+  deck.replace(deck.find(" CONTACT_CHAR=\"Skin_chr\""), 24, "");
+  EXPECT_EQ(Lines(CompileText(deck).diag),
+            "deck.xml:248: error: CONTACT.MB_FE 'Floor_cnt': CONTACT_TYPE=\"SLAVE\" takes the "
+            "CONTACT_CHAR of the material of GROUP_FE 'Skin_gfe', whose PART 'Skin_prt' has a "
+            "material without CONTACT_CHAR\n");
+  // SLAVE on a group of two parts with different CONTACT_CHARs.
+  deck = BoxDeck(10, 1e7, 0.1, kFloorPlane);
+  deck.replace(deck.find("1 1 1 2 13 12\n"), 14, "1 2 1 2 13 12\n");
+  deck.replace(deck.find("<GROUP_FE"), 0,
+               "<PART ID=\"2\" NAME=\"Other_prt\" MATERIAL=\"Other_mat\" "
+               "PROPERTY=\"Skin_prp\"/>\n<MATERIAL.NULL NAME=\"Other_mat\" "
+               "CONTACT_CHAR=\"Other_chr\"/>\n<CHARACTERISTIC.CONTACT NAME=\"Other_chr\" "
+               "LOAD_FUNC=\"Skin_fun\"/>\n");
+  deck.replace(deck.find("PART_LIST=\"Skin_prt\""), 20, "PART_LIST=\"ALL\"");
+  EXPECT_EQ(Lines(CompileText(deck).diag),
+            "deck.xml:251: error: CONTACT.MB_FE 'Floor_cnt': CONTACT_TYPE=\"SLAVE\" takes the "
+            "CONTACT_CHAR of the material of GROUP_FE 'Skin_gfe': PART 'Other_prt' has "
+            "CHARACTERISTIC.CONTACT 'Other_chr' and PART 'Skin_prt' CHARACTERISTIC.CONTACT "
+            "'Skin_chr' (one group takes one)\n");
+  // A cylinder among the surfaces: left out, with a warning.
+  deck = BoxDeck(10, 1e7, 0.1,
+                 kFloorPlane +
+                     "<BODY.RIGID NAME=\"Pole_bod\" MASS=\"1\" INERTIA=\"1 1 1 0 0 0\"/>\n"
+                     "<JOINT.BRAC NAME=\"Pole_jnt\"><CRDSYS_OBJECT_1.REF POS=\"2 0 0\"/>"
+                     "<CRDSYS_OBJECT_2.MB BODY=\"Pole_bod\"/></JOINT.BRAC>\n"
+                     "<SURFACE.CYLINDER NAME=\"Pole_cyl\" RADIUS=\"0.05\" LENGTH=\"1\">"
+                     "<CRDSYS_OBJECT_1.MB BODY=\"Pole_bod\"/></SURFACE.CYLINDER>\n");
+  deck.replace(deck.find("MASTER_SURFACE=\"Floor_srf\""), 26,
+               "MASTER_SURFACE=\"Floor_srf Pole_cyl\"");
+  const auto c = CompileText(deck);
+  EXPECT_TRUE(c.model) << Lines(c.diag);
+  EXPECT_EQ(Lines(c.diag),
+            "deck.xml:251: warning: CONTACT.MB_FE 'Floor_cnt': 1 pair of a cylinder with FE nodes "
+            "is not evaluated\n");
 }
 
 }  // namespace
